@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.22)
+project(scatdepth VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless asked otherwise: LibTorch code is 10-50x slower at -O0.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SCAT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SCAT_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+include(cmake/Ccache.cmake)
+include(cmake/Dependencies.cmake)
+include(cmake/ScatTargets.cmake)
+
+add_compile_definitions(SCAT_VERSION="${PROJECT_VERSION}")
+
+add_subdirectory(core)
+add_subdirectory(tools)
+if(SCAT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(SCAT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+# Benchmarks (measure, never assert). See docs/benchmarks.md.

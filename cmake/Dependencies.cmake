@@ -1,0 +1,16 @@
+# Every third-party package comes from Debian (scripts/setup.sh installs them).
+find_package(Torch REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(Threads REQUIRED)
+if(SCAT_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(SCAT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+

@@ -1,0 +1,82 @@
+// DepthEstimator: camera image in, metric (or relative) depth out.
+//
+// Policy:
+//  - Input: 8-bit, 3-channel images of any size, BGR (OpenCV's order) or RGB, as declared.
+//  - Each image is resized to the network input size (INTER_AREA when shrinking, INTER_CUBIC
+//    when enlarging). That size is the checkpoint's, or options.input_width/height (the
+//    network is fully convolutional); a side that is not a multiple of 32 is rounded to the
+//    nearest multiple, and to at least 64, since the encoder halves the resolution five times
+//    and the decoder reflection-pads every level. The chosen size is input_width()/height().
+//  - The sigmoid disparity is upsampled bilinearly to the input's own size; depth is
+//    depth_scale / (min_disp + (max_disp − min_disp)·disp) at that size (REFERENCE §2),
+//    depth_scale from the checkpoint metadata (1.0 = relative depth).
+//  - The network runs under torch::InferenceMode on the configured device.
+//
+// Thread-safety: Estimate() and EstimateBatch() may be called concurrently.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/estimator/depth_model.h"
+#include "core/util/status.h"
+
+namespace scat {
+
+enum class PixelOrder { kBgr, kRgb };
+
+struct DepthEstimatorOptions {
+  // "cpu", "cuda", "cuda:N". Default: "cpu".
+  std::string device = "cpu";
+  // Use the fast inference path (see InferenceDepthNet). Default: true.
+  bool fast_path = true;
+  // Images per forward in EstimateBatch. Default: 8.
+  int max_batch = 8;
+  // Network input size; 0 takes the checkpoint's (the size it was trained at). Default: 0.
+  int input_width = 0;
+  int input_height = 0;
+};
+
+struct DepthResult {
+  cv::Mat depth;      // CV_32FC1 at the input size; metres × depth_scale convention
+  cv::Mat disparity;  // CV_32FC1 sigmoid disparity in (0, 1) at the input size
+};
+
+class DepthEstimator {
+ public:
+  // Loads a .ckpt. Errors as LoadModel and ParseDevice.
+  static StatusOr<std::unique_ptr<DepthEstimator>> Create(const std::string& checkpoint_path,
+                                                          const DepthEstimatorOptions& options = {});
+  // Uses an existing model (tests, the server's model manager).
+  static StatusOr<std::unique_ptr<DepthEstimator>> Create(std::shared_ptr<const DepthModel> model,
+                                                          const DepthEstimatorOptions& options = {});
+
+  // INVALID_ARGUMENT for an empty image or one that is not 8-bit with 3 channels.
+  StatusOr<DepthResult> Estimate(const cv::Mat& image, PixelOrder order = PixelOrder::kBgr) const;
+  StatusOr<std::vector<DepthResult>> EstimateBatch(const std::vector<cv::Mat>& images,
+                                                   PixelOrder order = PixelOrder::kBgr) const;
+
+  // The float32 (B, 3, H, W) RGB [0, 1] model input for `images` (exposed for the batcher).
+  StatusOr<torch::Tensor> Preprocess(const std::vector<cv::Mat>& images, PixelOrder order) const;
+
+  const DepthModel& model() const { return *model_; }
+  int input_width() const { return width_; }
+  int input_height() const { return height_; }
+  const CheckpointMetadata& metadata() const { return model_->metadata(); }
+
+ private:
+  DepthEstimator(std::shared_ptr<const DepthModel> model, DepthEstimatorOptions options);
+  DepthResult Postprocess(const torch::Tensor& disp, int width, int height) const;
+
+  std::shared_ptr<const DepthModel> model_;
+  DepthEstimatorOptions options_;
+  int width_, height_;
+};
+
+// Nearest multiple of 32, at least 64.
+int RoundToNetworkSide(int v);
+
+}  // namespace scat

@@ -1,0 +1,30 @@
+// View synthesis for self-supervised depth (REFERENCE §2): back-project a depth map with K⁻¹,
+// move the points with T, project with K, sample the source image with grid_sample
+// (border padding, align_corners = true, the convention Monodepth2 was written for).
+//
+// Batched, differentiable and device-agnostic: tensors may live on any device; intermediate
+// pixel grids are built on the input's device.
+#pragma once
+
+#include <torch/types.h>
+
+namespace scat {
+
+// depth: (B, 1, H, W); inv_K: (B, 4, 4) or (4, 4). Returns camera points (B, 4, H·W), the
+// last row ones.
+torch::Tensor BackprojectDepth(const torch::Tensor& depth, const torch::Tensor& inv_K);
+
+// points: (B, 4, H·W); K: (B, 4, 4) or (4, 4); T: (B, 4, 4). Returns the normalised sampling
+// grid (B, H, W, 2) in [−1, 1] (x then y), with pix = xy / (z + 1e-7).
+torch::Tensor Project3D(const torch::Tensor& points, const torch::Tensor& K, const torch::Tensor& T,
+                        int height, int width);
+
+// grid_sample(source, grid) with border padding and align_corners = true.
+torch::Tensor SampleWithGrid(const torch::Tensor& source, const torch::Tensor& grid);
+
+// Warps `source` (B, C, H, W) into the target view given the target's depth (B, 1, H, W) and
+// the target→source transform T: SampleWithGrid(source, Project3D(Backproject(depth))).
+torch::Tensor WarpImage(const torch::Tensor& source, const torch::Tensor& depth, const torch::Tensor& T,
+                        const torch::Tensor& K, const torch::Tensor& inv_K);
+
+}  // namespace scat

@@ -1,0 +1,26 @@
+// Whole-file reads and atomic writes.
+//
+// WriteFileAtomic writes to a temporary file in the destination's directory, fsyncs it and
+// renames it over the final name, so a reader sees either the old file or the new one and a
+// crash never leaves a half-written file under the final name.
+//
+// Thread-safety: free functions; concurrent writes to one path leave one of the writers' bytes.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "core/util/status.h"
+
+namespace scat {
+
+// NOT_FOUND when missing, PERMISSION_DENIED / INTERNAL on other failures.
+StatusOr<std::string> ReadFile(const std::string& path);
+
+// Creates missing parent directories. The temp file is removed on failure.
+Status WriteFileAtomic(const std::string& path, std::string_view bytes);
+
+// Creates a directory and its parents (OK when it exists).
+Status MakeDirs(const std::string& path);
+
+}  // namespace scat

@@ -1,0 +1,20 @@
+# One GoogleTest binary per area: tests/<folder>/<area>/*.cc -> test_<folder>_<area>.
+# Areas named `slow` (tests/<folder>/slow/) are labelled `slow` and left out of the default
+# run; everything else is labelled `unit`.
+file(GLOB SCAT_TEST_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*/*/*.cc)
+set(SCAT_TEST_AREAS)
+foreach(src ${SCAT_TEST_SOURCES})
+  get_filename_component(area ${src} DIRECTORY)
+  list(APPEND SCAT_TEST_AREAS ${area})
+endforeach()
+list(REMOVE_DUPLICATES SCAT_TEST_AREAS)
+foreach(area ${SCAT_TEST_AREAS})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cc)
+  string(REPLACE "/" "_" name "test_${area}")
+  set(labels unit)
+  if(area MATCHES "/slow$")
+    set(labels slow)
+  endif()
+  scat_test(${name} ${srcs} LABELS ${labels})
+endforeach()

@@ -1,0 +1,188 @@
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+
+#include "core/checkpoint/checkpoint.h"
+#include "core/checkpoint/model_checkpoint.h"
+#include "core/io/file.h"
+#include "tests/test_util.h"
+
+namespace scat {
+namespace {
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+Architecture Small(int layers = 18) {
+  Architecture a;
+  a.num_layers = layers;
+  a.width = 64;
+  a.height = 64;
+  a.kappa = 0.7;
+  a.kappa_form = KappaForm::kPerLevel;
+  return a;
+}
+
+Checkpoint SmallCheckpoint(bool pose = true) {
+  torch::manual_seed(7);
+  CheckpointMetadata m;
+  m.training_mode = "scat";
+  m.hyperparameters = {{"epsilon", 135.0}, {"buffer", {{"size", 4}}}};
+  m.data = {{"dataset", "tinycity"}};
+  m.evaluation = {{"clean", {{"abs_rel", 0.123}}}};
+  m.depth_scale = 26.5;
+  return CheckpointFromModel(m, DepthNet(Small()), pose ? PoseNet(18) : PoseNet(nullptr));
+}
+
+TEST(CheckpointTest, RoundTripIsBitExactWithMetadata) {
+  TempDir dir;
+  Checkpoint c = SmallCheckpoint();
+  ASSERT_TRUE(WriteCheckpoint(dir / "m.ckpt", c).ok());
+  auto back = ReadCheckpoint(dir / "m.ckpt");
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->tensors.size(), c.tensors.size());
+  for (size_t i = 0; i < c.tensors.size(); ++i) {
+    EXPECT_EQ(back->tensors[i].first, c.tensors[i].first);
+    EXPECT_TRUE(torch::equal(back->tensors[i].second, c.tensors[i].second)) << c.tensors[i].first;
+  }
+  const auto& m = back->metadata;
+  EXPECT_EQ(m.architecture.kappa, 0.7);
+  EXPECT_EQ(m.architecture.kappa_form, KappaForm::kPerLevel);
+  EXPECT_EQ(m.architecture.width, 64);
+  EXPECT_TRUE(m.has_pose);
+  EXPECT_EQ(m.training_mode, "scat");
+  EXPECT_EQ(m.hyperparameters["buffer"]["size"], 4);
+  EXPECT_EQ(m.evaluation["clean"]["abs_rel"], 0.123);
+  EXPECT_EQ(m.depth_scale, 26.5);
+  EXPECT_EQ(m.project_version, SCAT_VERSION);
+  EXPECT_EQ(m.weights_sha256.size(), 64u);
+  EXPECT_FALSE(m.created_at.empty());
+  // Writing the same checkpoint again yields identical weights and checksum.
+  auto bytes1 = EncodeCheckpoint(*back), bytes2 = EncodeCheckpoint(*back);
+  EXPECT_EQ(*bytes1, *bytes2);
+}
+
+TEST(CheckpointTest, LoadedModelComputesTheSameFunction) {
+  TempDir dir;
+  torch::manual_seed(8);
+  DepthNet net(Small());
+  net->eval();
+  CheckpointMetadata m;
+  ASSERT_TRUE(SaveModel(dir / "m.ckpt", m, net, nullptr).ok());
+  auto b = LoadModel(dir / "m.ckpt", torch::kCPU);
+  ASSERT_TRUE(b.ok()) << b.status();
+  EXPECT_FALSE(b->pose);
+  auto x = torch::rand({1, 3, 64, 64});
+  torch::NoGradGuard ng;
+  EXPECT_TRUE(torch::equal(net->forward(x)[0], b->depth->forward(x)[0]));
+}
+
+class CheckpointRejectionTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto b = EncodeCheckpoint(SmallCheckpoint(false));
+    ASSERT_TRUE(b.ok());
+    bytes_ = *b;
+  }
+  Status Load(const std::string& bytes) {
+    std::string p = dir_ / "x.ckpt";
+    EXPECT_TRUE(WriteFileAtomic(p, bytes).ok());
+    auto r = LoadModel(p, torch::kCPU);
+    return r.status();
+  }
+  TempDir dir_;
+  std::string bytes_;
+};
+
+TEST_F(CheckpointRejectionTest, Truncated) {
+  for (size_t n : {bytes_.size() - 1, bytes_.size() / 2, size_t{30}, size_t{12}}) {
+    Status s = Load(bytes_.substr(0, n));
+    EXPECT_EQ(s.code(), StatusCode::kDataLoss) << n << ": " << s;
+    EXPECT_NE(s.message().find("truncated"), std::string::npos) << s;
+  }
+}
+
+TEST_F(CheckpointRejectionTest, CorruptedByteIsChecksumMismatch) {
+  std::string b = bytes_;
+  b[b.size() / 2] ^= 0x40;
+  Status s = Load(b);
+  EXPECT_EQ(s.code(), StatusCode::kDataLoss);
+  EXPECT_NE(s.message().find("checksum mismatch"), std::string::npos) << s;
+}
+
+TEST_F(CheckpointRejectionTest, UnknownVersion) {
+  std::string b = bytes_;
+  b[8] = 9;
+  Status s = Load(b);
+  EXPECT_EQ(s.code(), StatusCode::kUnimplemented);
+  EXPECT_NE(s.message().find("version 9"), std::string::npos) << s;
+}
+
+TEST_F(CheckpointRejectionTest, NotACheckpoint) {
+  Status s = Load("PK\x03\x04 this is a zip, not a checkpoint");
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("not a scatdepth checkpoint"), std::string::npos);
+}
+
+TEST_F(CheckpointRejectionTest, WeightsThatDoNotFitTheArchitecture) {
+  Checkpoint c = SmallCheckpoint(false);
+  c.metadata.architecture.num_layers = 50;  // declares R50, holds R18 weights
+  Status s = Load(*EncodeCheckpoint(c));
+  EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(s.message().find("do not fit the declared architecture"), std::string::npos) << s;
+
+  Checkpoint extra = SmallCheckpoint(false);
+  extra.tensors.emplace_back("depth.decoder.bogus", torch::zeros({2}));
+  s = Load(*EncodeCheckpoint(extra));
+  EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(s.message().find("unexpected tensor 'depth.decoder.bogus'"), std::string::npos) << s;
+
+  Checkpoint missing = SmallCheckpoint(false);
+  missing.tensors.pop_back();
+  s = Load(*EncodeCheckpoint(missing));
+  EXPECT_NE(s.message().find("missing tensor"), std::string::npos) << s;
+}
+
+TEST_F(CheckpointRejectionTest, NonFiniteWeights) {
+  Checkpoint c = SmallCheckpoint(false);
+  c.tensors[3].second = c.tensors[3].second.clone();
+  c.tensors[3].second.view(-1)[0] = std::numeric_limits<float>::quiet_NaN();
+  Status s = Load(*EncodeCheckpoint(c));
+  EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(s.message().find("non-finite"), std::string::npos) << s;
+}
+
+TEST(CheckpointTest, FailedWriteLeavesThePreviousFileIntact) {
+  TempDir dir;
+  Checkpoint good = SmallCheckpoint(false);
+  ASSERT_TRUE(WriteCheckpoint(dir / "m.ckpt", good).ok());
+  auto before = ReadFile(dir / "m.ckpt");
+  Checkpoint bad = good;
+  bad.tensors.emplace_back("train.undefined", torch::Tensor());
+  Status s = WriteCheckpoint(dir / "m.ckpt", bad);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(*ReadFile(dir / "m.ckpt"), *before);
+  int n = 0;
+  for (auto& e : fs::directory_iterator(dir.path())) { (void)e; ++n; }
+  EXPECT_EQ(n, 1) << "a temp file was left behind";
+}
+
+TEST(CheckpointTest, UnknownMetadataVersionIsUnimplemented) {
+  auto j = SmallCheckpoint(false).metadata.ToJson();
+  j["format_version"] = 7;
+  EXPECT_EQ(CheckpointMetadata::FromJson(j).status().code(), StatusCode::kUnimplemented);
+  j["format_version"] = 1;
+  j["architecture"].erase("kappa");
+  EXPECT_EQ(CheckpointMetadata::FromJson(j).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(DeviceTest, ParseDevice) {
+  EXPECT_TRUE(ParseDevice("cpu").ok());
+  EXPECT_EQ(ParseDevice("tpu:7").status().code(), StatusCode::kInvalidArgument);
+  if (!torch::cuda::is_available()) {
+    EXPECT_EQ(ParseDevice("cuda").status().code(), StatusCode::kUnavailable);
+  }
+}
+
+}  // namespace
+}  // namespace scat
