@@ -1,0 +1,162 @@
+#include "core/synth/dataset_writer.h"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "core/io/depth_png.h"
+#include "core/io/file.h"
+#include "core/io/image.h"
+#include "core/kitti/calib.h"
+#include "core/kitti/layout.h"
+#include "core/kitti/poses.h"
+#include "core/synth/renderer.h"
+
+namespace scat::synth {
+namespace {
+
+nlohmann::json SceneRecord(const Scene& s, uint64_t seed) {
+  nlohmann::json j;
+  j["generator"] = "TinyCity";
+  j["sequence_seed"] = seed;
+  j["width"] = s.options.width;
+  j["height"] = s.options.height;
+  j["K"] = {{s.fx, 0, s.cx}, {0, s.fy, s.cy}, {0, 0, 1}};
+  j["camera_height_m"] = s.options.camera_height;
+  j["lane_width_m"] = s.lane_w;
+  j["parking_width_m"] = {s.park_w[0], s.park_w[1]};
+  j["kerb_x_m"] = {s.edge_x[0], s.edge_x[1]};
+  j["facade_x_m"] = {s.facade_x[0], s.facade_x[1]};
+  j["kerb_height_m"] = s.kerb_h;
+  j["buildings"] = {s.buildings[0].size(), s.buildings[1].size()};
+  j["objects"] = s.objects.size();
+  j["sun_direction_street"] = {s.sun_dir.x, s.sun_dir.y, s.sun_dir.z};
+  j["sun_color"] = {s.sun_color.x, s.sun_color.y, s.sun_color.z};
+  const auto& t = s.trajectory;
+  j["path_length_m"] = t.back().z - t.front().z;
+  j["mean_speed_m_per_frame"] = t.size() > 1 ? (t.back().z - t.front().z) / (t.size() - 1) : 0.0;
+  j["max_depth_m"] = s.options.max_depth_m;
+  j["depth_png"] = "uint16, metres x 256, 0 = no depth (sky or beyond max_depth_m)";
+  j["poses"] = "poses.txt: per frame 12 floats, row-major 3x4 camera-to-world, world = frame 0 camera";
+  return j;
+}
+
+std::string Timestamps(int frames) {
+  std::string s;
+  char buf[64];
+  for (int i = 0; i < frames; ++i) {
+    const long long ns = static_cast<long long>(i) * 100000000LL;  // 10 Hz, like KITTI
+    std::snprintf(buf, sizeof(buf), "2000-01-01 00:%02lld:%02lld.%09lld\n", ns / 60000000000LL % 60,
+                  ns / 1000000000LL % 60, ns % 1000000000LL);
+    s += buf;
+  }
+  return s;
+}
+
+Status WriteCalibration(const TinyCityOptions& o, const Scene& s) {
+  kitti::CamToCamCalibration cam;
+  cam.calib_time = "01-Jan-2000 00:00:00";
+  const int w = s.options.width, h = s.options.height;
+  for (int i = 0; i < 4; ++i)  // 0/2 the rendered camera; 1/3 a 0.54 m stereo partner (not rendered)
+    cam.cameras[i] = kitti::PinholeCamera(s.fx, s.fy, s.cx, s.cy, w, h, (i % 2) ? 0.54 : 0.0);
+  kitti::VeloToCamCalibration velo;  // velodyne axes (x fwd, y left, z up) -> camera axes
+  velo.R = {0, -1, 0, 0, 0, -1, 1, 0, 0};
+  velo.calib_time = cam.calib_time;
+  RETURN_IF_ERROR(kitti::WriteCamToCam(kitti::CamToCamPath(o.output, o.date), cam));
+  return kitti::WriteVeloToCam(kitti::VeloToCamPath(o.output, o.date), velo);
+}
+
+Status WriteSequence(const TinyCityOptions& o, const Scene& scene, const std::string& folder, uint64_t seed, int threads) {
+  RETURN_IF_ERROR(kitti::WritePoses(kitti::PosesPath(o.output, folder), TrajectoryPoses(scene)));
+  RETURN_IF_ERROR(WriteFileAtomic(o.output + "/" + folder + "/scene.json", SceneRecord(scene, seed).dump(2) + "\n"));
+  RETURN_IF_ERROR(WriteFileAtomic(o.output + "/" + folder + "/image_02/timestamps.txt", Timestamps(o.frames)));
+  RETURN_IF_ERROR(MakeDirs(o.output + "/" + folder + "/image_02/data"));
+  RETURN_IF_ERROR(MakeDirs(o.output + "/" + folder + "/proj_depth/groundtruth/image_02"));
+  const Renderer renderer(&scene, RenderOptions{1});
+  std::atomic<int> next{0};
+  std::mutex mu;
+  Status first_error;
+  auto work = [&] {
+    for (int f; (f = next.fetch_add(1)) < o.frames;) {
+      RenderedFrame r = renderer.Render(f);
+      Status st = WritePng(kitti::ImagePath(o.output, folder, f), r.bgr);
+      if (st.ok()) st = WriteDepthPng(kitti::DepthGtPath(o.output, folder, f), r.depth);
+      if (!st.ok()) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (first_error.ok()) first_error = st;
+        next = o.frames;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return first_error;
+}
+}  // namespace
+
+uint64_t SequenceSeed(uint64_t seed, int index) {
+  Rng r(seed ^ (0x9e3779b97f4a7c15ULL * static_cast<uint64_t>(index + 1)));
+  r.Next();
+  return r.Next();
+}
+
+void MakeSplits(const TinyCityOptions& o, const std::vector<std::string>& folders, TinyCitySummary* out) {
+  const int n = static_cast<int>(folders.size());
+  const int n_test = n >= 2 ? std::max(1, static_cast<int>(std::lround(n * o.test_fraction))) : 0;
+  const int rest = n - n_test;
+  const int n_val = rest >= 3 ? std::max(1, static_cast<int>(std::lround(n * o.val_fraction))) : 0;
+  const int n_train = rest - n_val;
+  for (int i = 0; i < n; ++i) {
+    if (i >= n_train + n_val) {
+      for (int f = 0; f < o.frames; ++f) out->test.push_back({folders[i], f, 'l'});
+      continue;
+    }
+    for (int f = 1; f + 1 < o.frames; ++f) {
+      const bool val = i >= n_train || (n_val == 0 && f % 10 == 5);
+      (val ? out->val : out->train).push_back({folders[i], f, 'l'});
+    }
+  }
+}
+
+StatusOr<TinyCitySummary> WriteTinyCity(const TinyCityOptions& o) {
+  if (o.output.empty()) return InvalidArgumentError("output folder is required");
+  if (o.sequences < 1 || o.sequences > 9999) return InvalidArgumentError("sequences must be 1..9999");
+  if (o.frames < 3) return InvalidArgumentError("frames must be at least 3 (samples need both neighbours)");
+  if (o.date.empty() || o.date.find('/') != std::string::npos) return InvalidArgumentError("bad date folder name");
+  SceneOptions so = o.scene;
+  so.frames = o.frames;
+  RETURN_IF_ERROR(ValidateSceneOptions(so));
+  const int threads = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+
+  TinyCitySummary sum;
+  for (int i = 0; i < o.sequences; ++i) {
+    const uint64_t seed = SequenceSeed(o.seed, i);
+    ASSIGN_OR_RETURN(Scene scene, GenerateScene(so, seed));
+    if (i == 0) RETURN_IF_ERROR(WriteCalibration(o, scene));
+    const std::string folder = kitti::DriveFolder(o.date, i + 1);
+    const auto t0 = std::chrono::steady_clock::now();
+    Status st = WriteSequence(o, scene, folder, seed, threads);
+    if (!st.ok()) return st.WithContext(folder);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sum.render_seconds += secs;
+    sum.frames_written += o.frames;
+    sum.folders.push_back(folder);
+    spdlog::info("{}: {} frames, {:.1f} m, {:.0f} frames/s", folder, o.frames,
+                 scene.trajectory.back().z - scene.trajectory.front().z, o.frames / std::max(secs, 1e-9));
+  }
+  MakeSplits(o, sum.folders, &sum);
+  RETURN_IF_ERROR(kitti::WriteSplitFile(o.output + "/splits/train_files.txt", sum.train));
+  RETURN_IF_ERROR(kitti::WriteSplitFile(o.output + "/splits/val_files.txt", sum.val));
+  RETURN_IF_ERROR(kitti::WriteSplitFile(o.output + "/splits/test_files.txt", sum.test));
+  return sum;
+}
+
+}  // namespace scat::synth

@@ -1,0 +1,71 @@
+#include "core/synth/intersect.h"
+
+namespace scat::synth {
+namespace {
+Vec3 BoxNormal(int axis, Vec3 d) {
+  if (axis == 0) return V(d.x > 0 ? -1.f : 1.f, 0, 0);
+  if (axis == 1) return V(0, d.y > 0 ? -1.f : 1.f, 0);
+  return V(0, 0, d.z > 0 ? -1.f : 1.f);
+}
+}  // namespace
+
+bool IntersectObject(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* hit) {
+  const Object& ob = s.objects[i];
+  float te;
+  int ax;
+  if (!RayBox(o, inv_d, ob.box, t_min, hit->t, &te, &ax)) {
+    // Rays that start inside the bounds (shadow rays leaving a surface) still need testing.
+    const bool inside = o.x > ob.box.lo.x && o.x < ob.box.hi.x && o.y > ob.box.lo.y && o.y < ob.box.hi.y &&
+                        o.z > ob.box.lo.z && o.z < ob.box.hi.z;
+    if (!inside) return false;
+  }
+  bool found = false;
+  float t;
+  Vec3 n;
+  auto take = [&](Surface surf) {
+    hit->t = t;
+    hit->n = n;
+    hit->surface = surf;
+    hit->index = i;
+    found = true;
+  };
+  switch (ob.kind) {
+    case ObjectKind::kCar: {
+      const float cx = ob.center.x, cz = ob.center.z, hw = ob.width * 0.5f, hl = ob.length * 0.5f;
+      const Aabb body = {V(cx - hw, 0.3f, cz - hl), V(cx + hw, ob.height, cz + hl)};
+      const bool van = ob.box.hi.y > 1.7f;
+      const float c0 = van ? cz - hl + 0.1f : cz - hl * 0.5f, c1 = van ? cz + hl * 0.45f : cz + hl * 0.35f;
+      const Aabb cabin = {V(cx - hw * 0.88f, ob.height - 0.01f, c0), V(cx + hw * 0.88f, ob.box.hi.y, c1)};
+      if (RayBox(o, inv_d, body, t_min, hit->t, &t, &ax)) {
+        n = BoxNormal(ax, d);
+        take(Surface::kCarBody);
+      }
+      if (RayBox(o, inv_d, cabin, t_min, hit->t, &t, &ax)) {
+        n = BoxNormal(ax, d);
+        take(Surface::kCarGlass);
+      }
+      for (float wz : {cz - hl * 0.68f, cz + hl * 0.68f})
+        if (RayCylinderX(o, d, 0.32f, wz, 0.32f, cx - hw + 0.04f, cx + hw - 0.04f, t_min, hit->t, &t, &n))
+          take(Surface::kWheel);
+      break;
+    }
+    case ObjectKind::kTree:
+      if (RayEllipsoid(o, d, V(ob.center.x, ob.width, ob.center.z), ob.length, 0.85f, t_min, hit->t, &t, &n))
+        take(Surface::kFoliage);
+      if (RayCylinderY(o, d, ob.center.x, ob.center.z, ob.height, 0, ob.width, t_min, hit->t, &t, &n))
+        take(Surface::kTrunk);
+      break;
+    case ObjectKind::kPole:
+      if (RayCylinderY(o, d, ob.center.x, ob.center.z, ob.width, 0, ob.length, t_min, hit->t, &t, &n))
+        take(Surface::kPole);
+      break;
+    case ObjectKind::kBush:
+      if (RayEllipsoid(o, d, V(ob.center.x, ob.width, ob.center.z), ob.length, 0.8f, t_min, hit->t, &t, &n))
+        take(Surface::kFoliage);
+      break;
+  }
+  (void)te;
+  return found;
+}
+
+}  // namespace scat::synth

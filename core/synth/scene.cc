@@ -1,0 +1,246 @@
+#include "core/synth/scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/kitti/poses.h"
+#include "core/synth/texture_bake.h"
+
+namespace scat::synth {
+namespace {
+constexpr float kPi = 3.14159265358979f;
+
+Vec3 Pick(Rng& rng, std::initializer_list<Vec3> palette) {
+  return palette.begin()[rng.Int(0, static_cast<int>(palette.size()) - 1)];
+}
+Vec3 Jitter(Rng& rng, Vec3 c, float amount) {
+  return c * V(1 + amount * static_cast<float>(rng.Uniform(-1, 1)), 1 + amount * static_cast<float>(rng.Uniform(-1, 1)),
+               1 + amount * static_cast<float>(rng.Uniform(-1, 1)));
+}
+float U(Rng& rng, float lo, float hi) { return static_cast<float>(rng.Uniform(lo, hi)); }
+
+void BuildTrajectory(const SceneOptions& o, Rng& rng, Scene* s) {
+  const float base = U(rng, o.min_speed, o.max_speed);
+  const float period = U(rng, 60, 200), phase = U(rng, 0, 2 * kPi);
+  const float lambda = U(rng, 40, 120), phase2 = U(rng, 0, 2 * kPi);
+  const float yaw_amp = o.sway ? U(rng, 0.3f, 1.0f) * o.max_yaw_deg * kPi / 180 : 0.0f;
+  const float amp = std::min(std::tan(yaw_amp) * lambda / (2 * kPi), 0.3f * s->lane_w);
+  float z = 0;
+  for (int i = 0; i < o.frames; ++i) {
+    CameraState c;
+    const float w = 2 * kPi * z / lambda + phase2;
+    c.x = s->lane_w * 0.5f + amp * std::sin(w);
+    c.y = o.camera_height;
+    c.z = z;
+    c.yaw = std::atan(amp * 2 * kPi / lambda * std::cos(w));
+    s->trajectory.push_back(c);
+    const float v = base * (1 + 0.15f * std::sin(2 * kPi * i / period + phase));
+    z += std::clamp(v, o.min_speed, o.max_speed);
+  }
+}
+
+void BuildBuildings(const SceneOptions& o, Rng& rng, Scene* s) {
+  for (int side = 0; side < 2; ++side) {
+    auto& list = s->buildings[side];
+    float z = s->z_min;
+    while (o.buildings && z < s->z_max) {
+      Building b;
+      b.z0 = z;
+      b.z1 = std::min(z + U(rng, 6, 22), s->z_max);
+      b.height = U(rng, o.min_facade_height, o.max_facade_height);
+      b.material = rng.Chance(0.55) ? 0 : 1;
+      if (b.material == 0)
+        b.tint = Jitter(rng, Pick(rng, {V(0.78f, 0.36f, 0.26f), V(0.56f, 0.33f, 0.24f), V(0.85f, 0.68f, 0.48f),
+                                        V(0.6f, 0.55f, 0.52f), V(0.7f, 0.45f, 0.35f)}), 0.08f);
+      else
+        b.tint = Jitter(rng, Pick(rng, {V(0.9f, 0.85f, 0.72f), V(0.92f, 0.92f, 0.9f), V(0.9f, 0.8f, 0.55f),
+                                        V(0.65f, 0.75f, 0.82f), V(0.88f, 0.62f, 0.52f), V(0.62f, 0.62f, 0.6f)}), 0.06f);
+      b.frame_color = Pick(rng, {V(0.85f, 0.85f, 0.83f), V(0.15f, 0.15f, 0.16f), V(0.35f, 0.22f, 0.14f)});
+      b.ground_floor_h = U(rng, 3.5f, 4.5f);
+      b.floor_h = U(rng, 2.8f, 3.4f);
+      b.win_w = U(rng, 0.9f, 1.6f);
+      b.win_h = U(rng, 1.2f, 1.8f);
+      b.win_spacing = U(rng, std::max(b.win_w + 0.8f, 2.2f), 3.8f);
+      b.seed = static_cast<uint32_t>(rng.Next());
+      s->max_building_h = std::max(s->max_building_h, b.height);
+      z = b.z1;
+      list.push_back(b);
+    }
+    auto& lut = s->building_lut[side];
+    const size_t bins = static_cast<size_t>(std::ceil((s->z_max - s->z_min) * 0.5f)) + 1;
+    lut.assign(bins, 0);
+    size_t i = 0;
+    for (size_t k = 0; k < bins && !list.empty(); ++k) {
+      const float zb = s->z_min + 2.0f * k;
+      while (i + 1 < list.size() && list[i].z1 <= zb) ++i;
+      lut[k] = static_cast<uint16_t>(i);
+    }
+  }
+}
+
+void AddCars(Rng& rng, float density, int side, Scene* s) {
+  if (s->park_w[side] < 1.5f || density <= 0) return;
+  const float x = side == 0 ? s->edge_x[0] + s->park_w[0] * 0.5f : s->edge_x[1] - s->park_w[1] * 0.5f;
+  const double p = std::min(1.0, 0.8 * density);
+  for (float z = s->z_min + 5; z < s->z_max - 10;) {
+    z += rng.Chance(0.12) ? U(rng, 8, 25) : U(rng, 0.6f, 4.0f);
+    const bool van = rng.Chance(0.12);
+    Object c;
+    c.kind = ObjectKind::kCar;
+    c.length = van ? U(rng, 4.8f, 5.6f) : U(rng, 3.7f, 4.8f);
+    c.width = U(rng, 1.68f, 1.9f);
+    c.height = U(rng, 0.82f, 0.98f);
+    const float top = van ? U(rng, 1.8f, 2.1f) : U(rng, 1.38f, 1.55f);
+    const float cx = x + U(rng, -0.12f, 0.12f), cz = z + c.length * 0.5f;
+    z += c.length;
+    if (!rng.Chance(p)) continue;
+    c.center = V(cx, 0, cz);
+    c.box = {V(cx - c.width * 0.5f, 0, cz - c.length * 0.5f), V(cx + c.width * 0.5f, top, cz + c.length * 0.5f)};
+    c.color = Jitter(rng, Pick(rng, {V(0.8f, 0.8f, 0.8f), V(0.03f, 0.03f, 0.035f), V(0.45f, 0.46f, 0.48f),
+                                     V(0.2f, 0.2f, 0.21f), V(0.6f, 0.05f, 0.04f), V(0.05f, 0.1f, 0.35f),
+                                     V(0.15f, 0.3f, 0.6f), V(0.1f, 0.25f, 0.12f), V(0.6f, 0.52f, 0.38f)}), 0.1f);
+    c.seed = static_cast<uint32_t>(rng.Next());
+    s->objects.push_back(c);
+  }
+}
+
+void AddStreetFurniture(Rng& rng, float density, int side, Scene* s) {
+  if (density <= 0) return;
+  const float dir = side == 0 ? -1.0f : 1.0f;  // from the road towards the façade
+  const float pave = std::fabs(s->facade_x[side] - s->edge_x[side]);
+  std::vector<float> tree_z;
+  if (pave >= 2.4f && rng.Chance(0.75)) {
+    for (float z = s->z_min + U(rng, 0, 8); z < s->z_max - 5; z += U(rng, 7, 14) / density) {
+      Object t;
+      t.kind = ObjectKind::kTree;
+      const float x = s->edge_x[side] + dir * U(rng, 0.8f, 1.2f);
+      t.length = U(rng, 1.3f, 2.4f);
+      t.width = U(rng, 3.2f, 5.0f);
+      t.height = U(rng, 0.1f, 0.2f);
+      t.center = V(x, 0, z);
+      t.box = {V(x - t.length, 0, z - t.length), V(x + t.length, t.width + t.length, z + t.length)};
+      t.color = Jitter(rng, Pick(rng, {V(0.35f, 0.55f, 0.2f), V(0.25f, 0.45f, 0.18f), V(0.45f, 0.55f, 0.22f)}), 0.1f);
+      t.seed = static_cast<uint32_t>(rng.Next());
+      s->objects.push_back(t);
+      tree_z.push_back(z);
+    }
+  }
+  for (float z = s->z_min + U(rng, 0, 20); z < s->z_max - 5; z += U(rng, 18, 35) / density) {
+    bool clash = false;
+    for (float tz : tree_z) clash |= std::fabs(tz - z) < 2.5f;
+    if (clash) continue;
+    Object p;
+    p.kind = ObjectKind::kPole;
+    const float x = s->edge_x[side] + dir * 0.45f;
+    p.length = U(rng, 5.5f, 8.0f);
+    p.width = U(rng, 0.07f, 0.1f);
+    p.center = V(x, 0, z);
+    p.box = {V(x - p.width, 0, z - p.width), V(x + p.width, p.length, z + p.width)};
+    p.color = Pick(rng, {V(0.35f, 0.36f, 0.37f), V(0.12f, 0.18f, 0.14f), V(0.55f, 0.55f, 0.55f)});
+    p.seed = static_cast<uint32_t>(rng.Next());
+    s->objects.push_back(p);
+  }
+  for (const Building& b : s->buildings[side]) {
+    if (!rng.Chance(0.3 * std::min(density, 2.0f))) continue;
+    const int n = rng.Int(2, 6);
+    float z = U(rng, b.z0 + 0.5f, std::max(b.z0 + 0.6f, b.z1 - 5.0f));
+    for (int i = 0; i < n && z < b.z1 - 0.5f; ++i) {
+      Object u;
+      u.kind = ObjectKind::kBush;
+      u.length = U(rng, 0.4f, 0.8f);
+      const float x = s->facade_x[side] - dir * (u.length + 0.05f);
+      u.width = u.length * 0.5f;  // centre height
+      u.center = V(x, 0, z);
+      u.box = {V(x - u.length, 0, z - u.length), V(x + u.length, u.width + u.length, z + u.length)};
+      u.color = Jitter(rng, V(0.22f, 0.42f, 0.16f), 0.15f);
+      u.seed = static_cast<uint32_t>(rng.Next());
+      s->objects.push_back(u);
+      z += u.length * U(rng, 1.2f, 1.8f);
+    }
+  }
+}
+
+void BuildLight(Rng& rng, Scene* s) {
+  // Mostly along the street, where the sun reaches the road between the façades.
+  const float el = U(rng, 22, 65) * kPi / 180;
+  const float az = rng.Chance(0.6) ? U(rng, -0.9f, 0.9f) + (rng.Chance(0.5) ? kPi : 0.0f) : U(rng, 0, 2 * kPi);
+  s->sun_dir = V(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+  const float warm = U(rng, 0, 1) * (1.2f - el);
+  const bool overcast = rng.Chance(0.2);
+  s->sun_color = V(1.0f, 0.94f - 0.12f * warm, 0.85f - 0.25f * warm) * (U(rng, 2.6f, 3.3f) * (overcast ? 0.35f : 1.0f));
+  s->sky_ambient = V(0.36f, 0.44f, 0.58f) * (U(rng, 0.8f, 1.15f) * (overcast ? 1.7f : 1.0f));
+  s->ground_bounce = V(0.2f, 0.19f, 0.17f);
+  s->sky_zenith = overcast ? V(0.55f, 0.58f, 0.62f) : Jitter(rng, V(0.22f, 0.42f, 0.82f), 0.1f);
+  s->sky_horizon = overcast ? V(0.78f, 0.79f, 0.8f) : Jitter(rng, V(0.7f, 0.79f, 0.9f), 0.04f);
+  s->haze_color = s->sky_horizon * 0.9f;
+  s->exposure = U(rng, 0.9f, 1.1f);
+}
+}  // namespace
+
+Status ValidateSceneOptions(const SceneOptions& o) {
+  if (o.width < 4 || o.height < 4 || o.width > 8192 || o.height > 8192)
+    return InvalidArgumentError("image size must be 4..8192 per side");
+  if (o.frames < 1 || o.frames > 1000000) return InvalidArgumentError("frames must be 1..1000000");
+  if (!(o.fx > 0 && o.fy > 0)) return InvalidArgumentError("focal lengths must be positive");
+  if (!(o.min_speed > 0 && o.min_speed <= o.max_speed)) return InvalidArgumentError("need 0 < min_speed <= max_speed");
+  if (!(o.camera_height > 0.3f && o.camera_height < 5)) return InvalidArgumentError("camera_height must be in (0.3, 5) m");
+  if (!(o.min_lane_width >= 2 && o.min_lane_width <= o.max_lane_width)) return InvalidArgumentError("bad lane widths");
+  if (!(o.min_pavement_width >= 1 && o.min_pavement_width <= o.max_pavement_width)) return InvalidArgumentError("bad pavement widths");
+  if (!(o.min_facade_height > o.camera_height + 1 && o.min_facade_height <= o.max_facade_height))
+    return InvalidArgumentError("façade heights must exceed the camera height and be ordered");
+  if (!(o.max_depth_m > 1 && o.max_depth_m < 255.9f)) return InvalidArgumentError("max_depth_m must be in (1, 255.9)");
+  if (o.object_density < 0 || o.object_density > 10) return InvalidArgumentError("object_density must be 0..10");
+  if (o.max_yaw_deg < 0 || o.max_yaw_deg > 20) return InvalidArgumentError("max_yaw_deg must be 0..20");
+  return Status::Ok();
+}
+
+StatusOr<Scene> GenerateScene(const SceneOptions& options, uint64_t seed) {
+  RETURN_IF_ERROR(ValidateSceneOptions(options));
+  Scene s;
+  s.options = options;
+  s.seed = seed;
+  s.fx = options.fx * options.width;
+  s.fy = options.fy * options.height;
+  s.cx = options.cx * options.width;
+  s.cy = options.cy * options.height;
+  Rng rng(seed * 0x2545f4914f6cdd1dULL + 0x1234567ULL);
+  s.noise_seed = static_cast<uint32_t>(rng.Next());
+  s.lane_w = U(rng, options.min_lane_width, options.max_lane_width);
+  for (int side = 0; side < 2; ++side) s.park_w[side] = rng.Chance(0.75) ? U(rng, 2.0f, 2.4f) : 0.3f;
+  s.edge_x[0] = -(s.lane_w + s.park_w[0]);
+  s.edge_x[1] = s.lane_w + s.park_w[1];
+  s.facade_x[0] = s.edge_x[0] - U(rng, options.min_pavement_width, options.max_pavement_width);
+  s.facade_x[1] = s.edge_x[1] + U(rng, options.min_pavement_width, options.max_pavement_width);
+  s.kerb_h = U(rng, 0.1f, 0.16f);
+  s.dash_len = U(rng, 2.5f, 4.0f);
+  s.dash_gap = s.dash_len * U(rng, 1.5f, 3.0f);
+  BuildTrajectory(options, rng, &s);
+  s.z_max = s.trajectory.back().z + options.lookahead_m;
+  BuildBuildings(options, rng, &s);
+  for (int side = 0; side < 2; ++side) AddCars(rng, options.object_density, side, &s);
+  for (int side = 0; side < 2; ++side) AddStreetFurniture(rng, options.object_density, side, &s);
+  BuildLight(rng, &s);
+  const uint32_t ts = static_cast<uint32_t>(rng.Next());
+  s.asphalt = BakeAsphalt(ts, V(0.13f, 0.13f, 0.14f) * U(rng, 0.8f, 1.3f));
+  s.paving = BakePaving(ts + 1, Jitter(rng, V(0.46f, 0.44f, 0.41f), 0.08f));
+  s.brick = BakeBrick(ts + 2);
+  s.plaster = BakePlaster(ts + 3);
+  s.foliage = BakeFoliage(ts + 4);
+  s.clouds = BakeClouds(ts + 5);
+  return s;
+}
+
+kitti::Mat34 CameraToStreet(const CameraState& c) {
+  const double cs = std::cos(static_cast<double>(c.yaw)), sn = std::sin(static_cast<double>(c.yaw));
+  return {cs, 0, sn, c.x, 0, -1, 0, c.y, -sn, 0, cs, c.z};
+}
+
+std::vector<kitti::Mat34> TrajectoryPoses(const Scene& scene) {
+  std::vector<kitti::Mat34> out;
+  if (scene.trajectory.empty()) return out;
+  const kitti::Mat34 inv0 = kitti::InverseRigid(CameraToStreet(scene.trajectory[0]));
+  for (const auto& c : scene.trajectory) out.push_back(kitti::Compose(inv0, CameraToStreet(c)));
+  return out;
+}
+
+}  // namespace scat::synth

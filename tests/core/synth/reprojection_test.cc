@@ -1,0 +1,83 @@
+// The signal the trainer learns from: warping frame t+1 into frame t with the true depth
+// and the true pose (core/geometry's WarpImage, as the trainer does) must explain frame t
+// far better than with a wrong depth or a wrong pose.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "core/geometry/intrinsics.h"
+#include "core/geometry/warp.h"
+#include "core/kitti/poses.h"
+#include "core/synth/renderer.h"
+
+namespace scat::synth {
+namespace {
+
+torch::Tensor ImageTensor(const cv::Mat& bgr) {
+  auto t = torch::from_blob(bgr.data, {bgr.rows, bgr.cols, 3}, torch::kUInt8).to(torch::kFloat32) / 255.0;
+  return t.permute({2, 0, 1}).flip(0).unsqueeze(0).contiguous();  // RGB, (1, 3, H, W)
+}
+torch::Tensor DepthTensor(const cv::Mat& d) {
+  return torch::from_blob(d.data, {1, 1, d.rows, d.cols}, torch::kFloat32).clone();
+}
+torch::Tensor PoseTensor(const kitti::Mat34& m) {
+  auto t = torch::eye(4, torch::kFloat64);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) t[r][c] = m[r * 4 + c];
+  return t.to(torch::kFloat32).unsqueeze(0);
+}
+
+struct Pair {
+  torch::Tensor target, source, depth, T, K, inv_K, valid;
+};
+
+Pair MakePair(uint64_t seed, int frame) {
+  SceneOptions o;
+  o.width = 320;
+  o.height = 96;
+  o.frames = frame + 2;
+  o.lookahead_m = 150;
+  auto s = GenerateScene(o, seed);
+  EXPECT_TRUE(s.ok());
+  const Renderer r(&*s);
+  const RenderedFrame a = r.Render(frame), b = r.Render(frame + 1);
+  const auto poses = TrajectoryPoses(*s);
+  Pair p;
+  p.target = ImageTensor(a.bgr);
+  p.source = ImageTensor(b.bgr);
+  p.depth = DepthTensor(a.depth);
+  // Target camera -> source camera: inverse(pose_source) · pose_target.
+  p.T = PoseTensor(kitti::Compose(kitti::InverseRigid(poses[frame + 1]), poses[frame]));
+  NormalizedIntrinsics n;
+  p.K = IntrinsicsMatrix(n, o.width, o.height).unsqueeze(0);
+  p.inv_K = torch::inverse(p.K);
+  // Pixels with depth (not sky) that land inside the source image.
+  auto grid = Project3D(BackprojectDepth(p.depth, p.inv_K), p.K, p.T, o.height, o.width);
+  auto inside = (grid.abs() <= 1).all(-1).unsqueeze(1);
+  p.valid = (p.depth > 0).logical_and(inside).to(torch::kFloat32);
+  return p;
+}
+
+double L1(const Pair& p, const torch::Tensor& depth, const torch::Tensor& T) {
+  auto warped = WarpImage(p.source, depth, T, p.K, p.inv_K);
+  auto err = (warped - p.target).abs().mean(1, true);
+  return ((err * p.valid).sum() / p.valid.sum()).item<double>();
+}
+
+TEST(ReprojectionTest, TrueDepthAndPoseExplainTheNextFrame) {
+  for (uint64_t seed : {1u, 2u}) {
+    const Pair p = MakePair(seed, 4);
+    ASSERT_GT(p.valid.mean().item<double>(), 0.4);
+    const double truth = L1(p, p.depth, p.T);
+    const double half = L1(p, p.depth * 0.5, p.T);
+    const double dbl = L1(p, p.depth * 2.0, p.T);
+    const double flat = L1(p, torch::full_like(p.depth, 10.0), p.T);
+    const double still = L1(p, p.depth, torch::eye(4).unsqueeze(0));
+    std::printf("seed %llu: L1 true %.4f | depth x0.5 %.4f, x2 %.4f, 10 m %.4f | identity pose %.4f\n",
+                static_cast<unsigned long long>(seed), truth, half, dbl, flat, still);
+    EXPECT_LT(truth, 0.02);
+    for (double wrong : {half, dbl, flat, still}) EXPECT_LT(truth * 2.5, wrong);
+  }
+}
+
+}  // namespace
+}  // namespace scat::synth

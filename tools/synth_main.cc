@@ -1,0 +1,50 @@
+// scat-synth: writes a TinyCity dataset (procedural driving video with exact depth and
+// poses) in the KITTI raw layout, with Monodepth2 split files.
+//
+//   scat-synth --output DIR --sequences N --frames F --width W --height H --seed S
+//
+// Layout and file formats: docs/tinycity.md. Exit 0 on success, 1 when writing failed,
+// 2 for bad arguments.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "core/synth/dataset_writer.h"
+
+using namespace scat;
+
+int main(int argc, char** argv) {
+  CLI::App app{"scat-synth: TinyCity, a synthetic street dataset in the KITTI raw layout"};
+  synth::TinyCityOptions o;
+  synth::SceneOptions& s = o.scene;
+  app.add_option("--output", o.output, "dataset root (created)")->required();
+  app.add_option("--sequences", o.sequences, "number of drives")->capture_default_str()->check(CLI::Range(1, 9999));
+  app.add_option("--frames", o.frames, "frames per drive (>= 3)")->capture_default_str()->check(CLI::Range(3, 1000000));
+  app.add_option("--width", s.width, "image width")->capture_default_str()->check(CLI::Range(4, 8192));
+  app.add_option("--height", s.height, "image height")->capture_default_str()->check(CLI::Range(4, 8192));
+  app.add_option("--seed", o.seed, "master seed")->capture_default_str();
+  app.add_option("--date", o.date, "the <date> folder name")->capture_default_str();
+  app.add_option("--fx", s.fx, "focal length / width")->capture_default_str();
+  app.add_option("--fy", s.fy, "focal length / height")->capture_default_str();
+  app.add_option("--cx", s.cx, "principal point x / width")->capture_default_str();
+  app.add_option("--cy", s.cy, "principal point y / height")->capture_default_str();
+  app.add_option("--camera-height", s.camera_height, "camera height above the road, m")->capture_default_str();
+  app.add_option("--min-speed", s.min_speed, "slowest camera speed, m/frame")->capture_default_str();
+  app.add_option("--max-speed", s.max_speed, "fastest camera speed, m/frame")->capture_default_str();
+  app.add_option("--max-yaw", s.max_yaw_deg, "largest sway yaw, degrees")->capture_default_str();
+  app.add_option("--density", s.object_density, "object density multiplier (0 = empty street)")->capture_default_str();
+  app.add_option("--max-depth", s.max_depth_m, "depths beyond this are written as 0, m")->capture_default_str();
+  app.add_option("--test-fraction", o.test_fraction, "share of drives held out for test")->capture_default_str();
+  app.add_option("--val-fraction", o.val_fraction, "share of drives held out for validation")->capture_default_str();
+  app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  auto r = synth::WriteTinyCity(o);
+  if (!r.ok()) {
+    spdlog::error("{}", r.status().ToString());
+    return r.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  spdlog::info("{} frames in {} drives written to {} ({:.0f} frames/s rendered+encoded+written); splits: {} train, {} val, {} test",
+               r->frames_written, r->folders.size(), o.output, r->frames_written / std::max(r->render_seconds, 1e-9),
+               r->train.size(), r->val.size(), r->test.size());
+  return 0;
+}
