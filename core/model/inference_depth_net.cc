@@ -96,6 +96,10 @@ InferenceDepthNet::InferenceDepthNet(const DepthNet& net, bool all_scales)
 }
 
 std::vector<torch::Tensor> InferenceDepthNet::forward(const torch::Tensor& images) const {
+  return Decode(Encode(images));
+}
+
+std::vector<torch::Tensor> InferenceDepthNet::Encode(const torch::Tensor& images) const {
   auto x = ((images - 0.45) / 0.225).contiguous(kNHWC);
   std::vector<torch::Tensor> f;
   f.reserve(5);
@@ -115,9 +119,12 @@ std::vector<torch::Tensor> InferenceDepthNet::forward(const torch::Tensor& image
     }
     f.push_back(x);
   }
+  return f;
+}
 
+std::vector<torch::Tensor> InferenceDepthNet::Decode(const std::vector<torch::Tensor>& f) const {
   std::vector<torch::Tensor> disp;
-  x = f[4];
+  torch::Tensor x = f[4];
   for (int i = 4; i >= 0; --i) {
     x = torch::elu(upconv_[i][0](ReflectPad1(x)));
     x = UpsampleConcat(x, i > 0 ? &f[i - 1] : nullptr, skip_factor_[i]);

@@ -30,6 +30,10 @@ class InferenceDepthNet {
   // (and 1..3 when all_scales), NCHW-shaped (B, 1, H/2^s, W/2^s).
   std::vector<torch::Tensor> forward(const torch::Tensor& images) const;
 
+  // The two halves of forward(): encoder features f0..f4 (NHWC), and the decoder on them.
+  std::vector<torch::Tensor> Encode(const torch::Tensor& images) const;
+  std::vector<torch::Tensor> Decode(const std::vector<torch::Tensor>& features) const;
+
   const Architecture& arch() const { return arch_; }
 
  private:
