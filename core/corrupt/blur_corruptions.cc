@@ -21,7 +21,7 @@ std::vector<double> NumpyArange(double start, double stop, double step) {
 }
 
 template <typename T>
-FloatImage<T> ClippedZoom(const FloatImage<T>& x, double z) {
+FloatImage<T> ClippedZoom(const FloatImage<T>& x, double z, bool crop_to_input) {
   const int ch = static_cast<int>(std::ceil(x.h / z));
   const int cw = static_cast<int>(std::ceil(x.w / z));
   const int top = (x.h - ch) / 2, left = (x.w - cw) / 2;
@@ -29,10 +29,10 @@ FloatImage<T> ClippedZoom(const FloatImage<T>& x, double z) {
   for (int y = 0; y < ch; ++y)
     for (int xx = 0; xx < cw; ++xx)
       for (int c = 0; c < x.c; ++c) crop.at(y, xx, c) = x.at(top + y, left + xx, c);
-  return ZoomLinear(crop, z);
+  return crop_to_input ? ZoomLinear(crop, z, x.h, x.w) : ZoomLinear(crop, z);
 }
-template ImageD ClippedZoom(const ImageD&, double);
-template ImageF ClippedZoom(const ImageF&, double);
+template ImageD ClippedZoom(const ImageD&, double, bool);
+template ImageF ClippedZoom(const ImageF&, double, bool);
 
 cv::Mat DefocusBlur(const cv::Mat& img, int s, Context&) {
   static const double kC[5][2] = {{3, 0.1}, {4, 0.5}, {6, 0.5}, {8, 0.5}, {10, 0.5}};
@@ -95,10 +95,8 @@ cv::Mat ZoomBlur(const cv::Mat& img, int s, Context&) {
   for (size_t i = 0; i < x.size(); ++i) x.v[i] = static_cast<float>(p[i] / 255.);
   ImageF out(x.h, x.w, 3, 0.f);
   for (double z : zooms) {
-    const ImageF layer = ClippedZoom(x, z);
-    for (int y = 0; y < x.h; ++y)
-      for (int xx = 0; xx < x.w; ++xx)
-        for (int c = 0; c < 3; ++c) out.at(y, xx, c) += layer.at(y, xx, c);
+    const ImageF layer = ClippedZoom(x, z, /*crop_to_input=*/true);
+    for (size_t i = 0; i < out.size(); ++i) out.v[i] += layer.v[i];
   }
   const float n = static_cast<float>(zooms.size() + 1);
   for (size_t i = 0; i < x.size(); ++i) x.v[i] = (x.v[i] + out.v[i]) / n;

@@ -47,9 +47,10 @@ StatusOr<cv::Mat> JpegCompression(const cv::Mat& x, int s, Context& ctx);
 ImageD MotionBlurShifts(const ImageD& x, int radius, double sigma, double angle_deg);
 
 // imagecorruptions v1.1.2's `clipped_zoom`: centre crop of ceil(H/z) x ceil(W/z), zoomed by z
-// with order-1 splines (the result may be a little larger than H x W; callers crop).
+// with order-1 splines (the result may be a little larger than H x W; callers crop, which
+// `crop_to_input` does directly).
 template <typename T>
-FloatImage<T> ClippedZoom(const FloatImage<T>& x, double z);
+FloatImage<T> ClippedZoom(const FloatImage<T>& x, double z, bool crop_to_input = false);
 
 // `np.arange(start, stop, step)` for floats, as NumPy computes it.
 std::vector<double> NumpyArange(double start, double stop, double step);

@@ -18,22 +18,26 @@ ImageD MotionBlurShifts(const ImageD& x, int radius, double sigma, double angle_
   const double p0 = width * std::sin(rad), p1 = width * std::cos(rad);
   const double hyp = std::hypot(p0, p1);
   ImageD out(x.h, x.w, x.c, 0.0);
-  std::vector<int> col(x.w);
   for (int i = 0; i < width; ++i) {
     const int dy = -static_cast<int>(std::ceil((i * p0) / hyp - 0.5));
     const int dx = -static_cast<int>(std::ceil((i * p1) / hyp - 0.5));
     if (std::abs(dy) >= x.h || std::abs(dx) >= x.w) break;
-    // `shift`: roll, then repeat the edge row/column into the wrapped part.
-    for (int xx = 0; xx < x.w; ++xx) col[xx] = std::min(std::max(xx - dx, 0), x.w - 1);
+    // `shift`: roll, then repeat the edge row/column into the wrapped part; i.e. the source of
+    // (y, x) is (clamp(y - dy), clamp(x - dx)).
     const double w = k[i];
+    const int C = x.c;
+    const int x0 = std::max(0, dx), x1 = std::min(x.w, x.w + dx);
     for (int y = 0; y < x.h; ++y) {
       const int sy = std::min(std::max(y - dy, 0), x.h - 1);
-      const double* src = &x.v[size_t(sy) * x.w * x.c];
-      double* dst = &out.v[size_t(y) * x.w * x.c];
-      for (int xx = 0; xx < x.w; ++xx) {
-        const double* sp = src + size_t(col[xx]) * x.c;
-        for (int ch = 0; ch < x.c; ++ch) dst[xx * x.c + ch] = dst[xx * x.c + ch] + w * sp[ch];
-      }
+      const double* src = &x.v[size_t(sy) * x.w * C];
+      double* dst = &out.v[size_t(y) * x.w * C];
+      for (int xx = 0; xx < x0; ++xx)
+        for (int ch = 0; ch < C; ++ch) dst[xx * C + ch] = dst[xx * C + ch] + w * src[ch];
+      const double* s2 = src - ptrdiff_t(dx) * C;
+      for (ptrdiff_t j = ptrdiff_t(x0) * C; j < ptrdiff_t(x1) * C; ++j) dst[j] = dst[j] + w * s2[j];
+      const double* last = src + size_t(x.w - 1) * C;
+      for (int xx = x1; xx < x.w; ++xx)
+        for (int ch = 0; ch < C; ++ch) dst[xx * C + ch] = dst[xx * C + ch] + w * last[ch];
     }
   }
   return out;

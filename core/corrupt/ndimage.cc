@@ -60,21 +60,6 @@ std::vector<double> GaussianKernel(double sigma, double truncate) {
   return k;
 }
 
-// scipy's correlate1d for a symmetric kernel, along a line of n samples with stride `stride`.
-void CorrelateLine(const double* in, double* out, int n, size_t stride, const std::vector<double>& k,
-                   BorderMode mode, std::vector<double>& buf) {
-  const int r = static_cast<int>(k.size() / 2);
-  buf.resize(n + 2 * r);
-  for (int i = -r; i < n + r; ++i) buf[i + r] = in[size_t(ExtendIndex(i, n, mode)) * stride];
-  const double* fw = k.data() + r;
-  for (int i = 0; i < n; ++i) {
-    const double* l = buf.data() + r + i;
-    double acc = l[0] * fw[0];
-    for (int jj = -r; jj < 0; ++jj) acc += (l[jj] + l[-jj]) * fw[jj];
-    out[size_t(i) * stride] = acc;
-  }
-}
-
 }  // namespace
 
 ImageD GaussianFilter(const ImageD& in, double sigma_rows, double sigma_cols, BorderMode mode,
@@ -82,20 +67,47 @@ ImageD GaussianFilter(const ImageD& in, double sigma_rows, double sigma_cols, Bo
   ImageD cur = in;
   std::vector<double> buf;
   if (sigma_rows > 1e-15) {
+    // Row-wise, but each output value sums exactly as correlate1d along the column does.
     const auto k = GaussianKernel(sigma_rows, truncate);
+    const int r = static_cast<int>(k.size() / 2);
+    const double* fw = k.data() + r;
     ImageD out(in.h, in.w, in.c);
-    const size_t stride = size_t(in.w) * in.c;
-    for (int x = 0; x < in.w; ++x)
-      for (int ch = 0; ch < in.c; ++ch)
-        CorrelateLine(&cur.at(0, x, ch), &out.at(0, x, ch), in.h, stride, k, mode, buf);
+    const size_t row = size_t(in.w) * in.c;
+    for (int y = 0; y < in.h; ++y) {
+      double* o = &out.v[size_t(y) * row];
+      const double* c0 = &cur.v[size_t(y) * row];
+      for (size_t i = 0; i < row; ++i) o[i] = c0[i] * fw[0];
+      for (int jj = -r; jj < 0; ++jj) {
+        const double* a = &cur.v[size_t(ExtendIndex(y + jj, in.h, mode)) * row];
+        const double* b = &cur.v[size_t(ExtendIndex(y - jj, in.h, mode)) * row];
+        const double wgt = fw[jj];
+        for (size_t i = 0; i < row; ++i) o[i] += (a[i] + b[i]) * wgt;
+      }
+    }
     cur = std::move(out);
   }
   if (sigma_cols > 1e-15) {
     const auto k = GaussianKernel(sigma_cols, truncate);
+    const int r = static_cast<int>(k.size() / 2);
+    const double* fw = k.data() + r;
     ImageD out(in.h, in.w, in.c);
-    for (int y = 0; y < in.h; ++y)
-      for (int ch = 0; ch < in.c; ++ch)
-        CorrelateLine(&cur.at(y, 0, ch), &out.at(y, 0, ch), in.w, in.c, k, mode, buf);
+    const int c = in.c;
+    const size_t row = size_t(in.w) * c;
+    buf.resize(size_t(in.w + 2 * r) * c);
+    for (int y = 0; y < in.h; ++y) {
+      const double* src = &cur.v[size_t(y) * row];
+      for (int x = -r; x < in.w + r; ++x)
+        for (int ch = 0; ch < c; ++ch) buf[size_t(x + r) * c + ch] = src[size_t(ExtendIndex(x, in.w, mode)) * c + ch];
+      const double* e = buf.data() + size_t(r) * c;
+      double* o = &out.v[size_t(y) * row];
+      for (size_t i = 0; i < row; ++i) o[i] = e[i] * fw[0];
+      for (int jj = -r; jj < 0; ++jj) {
+        const double* a = e + ptrdiff_t(jj) * c;
+        const double* b = e - ptrdiff_t(jj) * c;
+        const double wgt = fw[jj];
+        for (size_t i = 0; i < row; ++i) o[i] += (a[i] + b[i]) * wgt;
+      }
+    }
     cur = std::move(out);
   }
   return cur;
@@ -124,37 +136,70 @@ std::vector<Tap> ZoomTaps(int in_n, int out_n) {
 }
 }  // namespace
 
-template <typename T>
-FloatImage<T> ZoomLinear(const FloatImage<T>& in, double zoom) {
-  const int oh = static_cast<int>(std::nearbyint(in.h * zoom));
-  const int ow = static_cast<int>(std::nearbyint(in.w * zoom));
-  const auto ty = ZoomTaps(in.h, oh), tx = ZoomTaps(in.w, ow);
-  FloatImage<T> out(oh, ow, in.c);
-  for (int y = 0; y < oh; ++y) {
+template <typename T, int C>
+void ZoomRows(const FloatImage<T>& in, FloatImage<T>& out, const std::vector<Tap>& ty, const std::vector<Tap>& tx) {
+  const size_t irow = size_t(in.w) * C;
+  for (int y = 0; y < out.h; ++y) {
     const Tap& a = ty[y];
-    for (int x = 0; x < ow; ++x) {
+    const T* r0 = in.v.data() + size_t(a.i0) * irow;
+    const T* r1 = in.v.data() + size_t(a.i1) * irow;
+    T* o = out.v.data() + size_t(y) * out.w * C;
+    for (int x = 0; x < out.w; ++x) {
       const Tap& b = tx[x];
-      for (int ch = 0; ch < in.c; ++ch) {
-        // SciPy accumulates the tensor-product taps, last axis innermost.
-        double v = 0.0;
-        v += double(in.at(a.i0, b.i0, ch)) * (a.w0 * b.w0);
-        v += double(in.at(a.i0, b.i1, ch)) * (a.w0 * b.w1);
-        v += double(in.at(a.i1, b.i0, ch)) * (a.w1 * b.w0);
-        v += double(in.at(a.i1, b.i1, ch)) * (a.w1 * b.w1);
-        out.at(y, x, ch) = static_cast<T>(v);
+      // SciPy accumulates the tensor-product taps, last axis innermost, from 0.
+      const double c00 = a.w0 * b.w0, c01 = a.w0 * b.w1, c10 = a.w1 * b.w0, c11 = a.w1 * b.w1;
+      const T *p00 = r0 + b.i0 * C, *p01 = r0 + b.i1 * C, *p10 = r1 + b.i0 * C, *p11 = r1 + b.i1 * C;
+      for (int ch = 0; ch < C; ++ch) {
+        double v = double(p00[ch]) * c00;
+        v += double(p01[ch]) * c01;
+        v += double(p10[ch]) * c10;
+        v += double(p11[ch]) * c11;
+        o[x * C + ch] = static_cast<T>(v);
       }
     }
   }
+}
+
+template <typename T>
+FloatImage<T> ZoomLinear(const FloatImage<T>& in, double zoom, int max_h, int max_w) {
+  const int oh = static_cast<int>(std::nearbyint(in.h * zoom));
+  const int ow = static_cast<int>(std::nearbyint(in.w * zoom));
+  auto ty = ZoomTaps(in.h, oh), tx = ZoomTaps(in.w, ow);
+  if (max_h >= 0 && max_h < oh) ty.resize(max_h);
+  if (max_w >= 0 && max_w < ow) tx.resize(max_w);
+  FloatImage<T> out(int(ty.size()), int(tx.size()), in.c);
+  if (in.c == 3) {
+    ZoomRows<T, 3>(in, out, ty, tx);
+  } else if (in.c == 1) {
+    ZoomRows<T, 1>(in, out, ty, tx);
+  } else {
+    for (int y = 0; y < out.h; ++y)
+      for (int x = 0; x < out.w; ++x) {
+        const Tap &a = ty[y], &b = tx[x];
+        for (int ch = 0; ch < in.c; ++ch) {
+          double v = double(in.at(a.i0, b.i0, ch)) * (a.w0 * b.w0);
+          v += double(in.at(a.i0, b.i1, ch)) * (a.w0 * b.w1);
+          v += double(in.at(a.i1, b.i0, ch)) * (a.w1 * b.w0);
+          v += double(in.at(a.i1, b.i1, ch)) * (a.w1 * b.w1);
+          out.at(y, x, ch) = static_cast<T>(v);
+        }
+      }
+  }
   return out;
 }
-template ImageD ZoomLinear(const ImageD&, double);
-template ImageF ZoomLinear(const ImageF&, double);
+template ImageD ZoomLinear(const ImageD&, double, int, int);
+template ImageF ZoomLinear(const ImageF&, double, int, int);
 
 namespace {
 // Half-sample reflection of a continuous coordinate into [-0.5, n - 0.5], then order-1 taps
 // with the edge sample repeated.
 Tap ReflectTap(double c, int n) {
   if (n == 1) return {0, 0, 1.0, 0.0};
+  if (c >= 0 && c <= n - 1) {
+    const int start = static_cast<int>(c);
+    const double t = c - start;
+    return {start, std::min(start + 1, n - 1), 1.0 - t, t};
+  }
   const double p = 2.0 * n;
   double m = std::fmod(c + 0.5, p);
   if (m < 0) m += p;

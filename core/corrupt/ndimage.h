@@ -23,9 +23,10 @@ double NumpyPairwiseSum(const double* a, size_t n);
 ImageD GaussianFilter(const ImageD& in, double sigma_rows, double sigma_cols, BorderMode mode,
                       double truncate);
 
-// `scipy.ndimage.zoom(img, (z, z, 1), order=1)`: output size round(H*z) x round(W*z).
+// `scipy.ndimage.zoom(img, (z, z, 1), order=1)`: output size round(H*z) x round(W*z), or only
+// its top-left max_h x max_w part when those are >= 0 (what `[:H, :W]` keeps).
 template <typename T>
-FloatImage<T> ZoomLinear(const FloatImage<T>& in, double zoom);
+FloatImage<T> ZoomLinear(const FloatImage<T>& in, double zoom, int max_h = -1, int max_w = -1);
 
 // `map_coordinates(img, [rows, cols, ch], order=1, mode='reflect')` with per-pixel row and column
 // coordinates (size H*W, row-major), the same for every channel.

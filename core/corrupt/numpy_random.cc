@@ -5,6 +5,31 @@
 
 namespace scat::corrupt {
 
+NumpyRandom::NumpyRandom(uint32_t seed) {
+  // init_genrand, which `RandomState.seed(int)` uses.
+  state_[0] = seed;
+  for (int i = 1; i < kN; ++i)
+    state_[i] = 1812433253U * (state_[i - 1] ^ (state_[i - 1] >> 30)) + static_cast<uint32_t>(i);
+  pos_ = kN;
+}
+
+void NumpyRandom::Twist() {
+  constexpr int kM = 397;
+  constexpr uint32_t kUpper = 0x80000000U, kLower = 0x7fffffffU, kMatrix = 0x9908b0dfU;
+  int i = 0;
+  for (; i < kN - kM; ++i) {
+    const uint32_t y = (state_[i] & kUpper) | (state_[i + 1] & kLower);
+    state_[i] = state_[i + kM] ^ (y >> 1) ^ ((y & 1U) ? kMatrix : 0U);
+  }
+  for (; i < kN - 1; ++i) {
+    const uint32_t y = (state_[i] & kUpper) | (state_[i + 1] & kLower);
+    state_[i] = state_[i + (kM - kN)] ^ (y >> 1) ^ ((y & 1U) ? kMatrix : 0U);
+  }
+  const uint32_t y = (state_[kN - 1] & kUpper) | (state_[0] & kLower);
+  state_[kN - 1] = state_[kM - 1] ^ (y >> 1) ^ ((y & 1U) ? kMatrix : 0U);
+  pos_ = 0;
+}
+
 double NumpyRandom::Gauss() {
   if (has_gauss_) {
     has_gauss_ = false;
@@ -77,6 +102,7 @@ PoissonSampler::PoissonSampler(double lam) : lam_(lam) {
     a_ = -0.059 + 0.02483 * b_;
     invalpha_ = 1.1239 + 1.1328 / (b_ - 3.4);
     vr_ = 0.9277 - 3.6224 / (b_ - 2);
+    log_invalpha_ = std::log(invalpha_);
   } else {
     enlam_ = std::exp(-lam);
   }
@@ -91,7 +117,7 @@ int64_t PoissonSampler::Sample(NumpyRandom& rng) const {
       const int64_t k = static_cast<int64_t>(std::floor((2 * a_ / us + b_) * U + lam_ + 0.43));
       if (us >= 0.07 && V <= vr_) return k;
       if (k < 0 || (us < 0.013 && V > us)) continue;
-      if ((std::log(V) + std::log(invalpha_) - std::log(a_ / (us * us) + b_)) <=
+      if ((std::log(V) + log_invalpha_ - std::log(a_ / (us * us) + b_)) <=
           (-lam_ + k * loglam_ - NumpyLogGamma(k + 1)))
         return k;
     }

@@ -10,16 +10,23 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 
 namespace scat::corrupt {
 
 class NumpyRandom {
  public:
   // Equivalent to `np.random.seed(seed)`.
-  explicit NumpyRandom(uint32_t seed) : mt_(seed) {}
+  explicit NumpyRandom(uint32_t seed);
 
-  uint32_t NextUint32() { return static_cast<uint32_t>(mt_()); }
+  uint32_t NextUint32() {
+    if (pos_ >= kN) Twist();
+    uint32_t y = state_[pos_++];
+    y ^= (y >> 11);
+    y ^= (y << 7) & 0x9d2c5680U;
+    y ^= (y << 15) & 0xefc60000U;
+    y ^= (y >> 18);
+    return y;
+  }
 
   // `np.random.random_sample()`: [0, 1) with 53 random bits.
   double RandomSample() {
@@ -43,7 +50,10 @@ class NumpyRandom {
   int64_t Poisson(double lam);
 
  private:
-  std::mt19937 mt_;
+  static constexpr int kN = 624;
+  void Twist();  // regenerates the whole block of 624 words (MT19937's genrand)
+  uint32_t state_[kN];
+  int pos_ = kN;
   bool has_gauss_ = false;
   double gauss_ = 0.0;
 };
@@ -56,7 +66,7 @@ class PoissonSampler {
   int64_t Sample(NumpyRandom& rng) const;
 
  private:
-  double lam_ = 0, enlam_ = 0, slam_ = 0, loglam_ = 0, b_ = 0, a_ = 0, invalpha_ = 0, vr_ = 0;
+  double lam_ = 0, enlam_ = 0, slam_ = 0, loglam_ = 0, b_ = 0, a_ = 0, invalpha_ = 0, vr_ = 0, log_invalpha_ = 0;
 };
 
 // `random_loggam` of NumPy's distributions (log-gamma by Stirling's series).

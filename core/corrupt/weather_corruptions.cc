@@ -69,39 +69,63 @@ std::vector<double> PlasmaFractal(int mapsize, double wibbledecay, NumpyRandom& 
   auto M = [&](int y, int x) -> double& { return m[size_t(y) * mapsize + x]; };
   int step = mapsize;
   double wibble = 100;
-  std::vector<double> a, d, u;
+  std::vector<double> a, b, d, u;
+  std::vector<int> nx, pv;  // (i + 1) % n and (i - 1) % n, without a division per element
   while (step >= 2) {
     const int n = mapsize / step, h = step / 2;
+    nx.resize(n);
+    pv.resize(n);
+    for (int i = 0; i < n; ++i) {
+      nx[i] = i + 1 == n ? 0 : i + 1;
+      pv[i] = i == 0 ? n - 1 : i - 1;
+    }
     // fillsquares
-    a.assign(size_t(n) * n, 0);
+    a.resize(size_t(n) * n);
+    b.resize(size_t(n) * n);
+    for (int i = 0; i < n; ++i) {
+      const double* r0 = &M(i * step, 0);
+      const double* r1 = &M(nx[i] * step, 0);
+      for (int j = 0; j < n; ++j) a[size_t(i) * n + j] = r0[j * step] + r1[j * step];
+    }
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) a[i * n + j] = M(i * step, j * step) + M(((i + 1) % n) * step, j * step);
-    std::vector<double> b(a);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) b[i * n + j] = a[i * n + j] + a[i * n + (j + 1) % n];
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        M(h + i * step, h + j * step) = b[i * n + j] / 4 + wibble * rng.Uniform(-wibble, wibble);
+      for (int j = 0; j < n; ++j) b[size_t(i) * n + j] = a[size_t(i) * n + j] + a[size_t(i) * n + nx[j]];
+    for (int i = 0; i < n; ++i) {
+      double* row = &M(h + i * step, h);
+      for (int j = 0; j < n; ++j) row[j * step] = b[size_t(i) * n + j] / 4 + wibble * rng.Uniform(-wibble, wibble);
+    }
     // filldiamonds
     d.resize(size_t(n) * n);
     u.resize(size_t(n) * n);
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
+      const double* rd = &M(h + i * step, h);
+      const double* ru = &M(i * step, 0);
       for (int j = 0; j < n; ++j) {
-        d[i * n + j] = M(h + i * step, h + j * step);
-        u[i * n + j] = M(i * step, j * step);
+        d[size_t(i) * n + j] = rd[j * step];
+        u[size_t(i) * n + j] = ru[j * step];
       }
-    for (int i = 0; i < n; ++i)
+    }
+    for (int i = 0; i < n; ++i) {
+      double* row = &M(i * step, h);
+      const double* di = &d[size_t(i) * n];
+      const double* dp = &d[size_t(pv[i]) * n];
+      const double* ui = &u[size_t(i) * n];
       for (int j = 0; j < n; ++j) {
-        const double ldr = d[i * n + j] + d[((i + n - 1) % n) * n + j];
-        const double lul = u[i * n + j] + u[i * n + (j + 1) % n];
-        M(i * step, h + j * step) = (ldr + lul) / 4 + wibble * rng.Uniform(-wibble, wibble);
+        const double ldr = di[j] + dp[j];
+        const double lul = ui[j] + ui[nx[j]];
+        row[j * step] = (ldr + lul) / 4 + wibble * rng.Uniform(-wibble, wibble);
       }
-    for (int i = 0; i < n; ++i)
+    }
+    for (int i = 0; i < n; ++i) {
+      double* row = &M(h + i * step, 0);
+      const double* di = &d[size_t(i) * n];
+      const double* ui = &u[size_t(i) * n];
+      const double* un = &u[size_t(nx[i]) * n];
       for (int j = 0; j < n; ++j) {
-        const double tdr = d[i * n + j] + d[i * n + (j + n - 1) % n];
-        const double tul = u[i * n + j] + u[((i + 1) % n) * n + j];
-        M(h + i * step, j * step) = (tdr + tul) / 4 + wibble * rng.Uniform(-wibble, wibble);
+        const double tdr = di[j] + di[pv[j]];
+        const double tul = ui[j] + un[j];
+        row[j * step] = (tdr + tul) / 4 + wibble * rng.Uniform(-wibble, wibble);
       }
+    }
     step /= 2;
     wibble /= wibbledecay;
   }
