@@ -20,6 +20,8 @@
 #include <sstream>
 #include <thread>
 
+#include <unistd.h>
+
 #include "core/corrupt/corruption.h"
 #include "core/io/file.h"
 #include "core/io/image.h"
@@ -176,8 +178,15 @@ int main(int argc, char** argv) {
   for (auto& r : remaining) r = cases.size();
   std::atomic<size_t> next{0}, done{0}, skipped{0}, failed{0};
   std::mutex mu;  // guards `frames` slots and the log/progress output
+  const bool tty = ::isatty(2);
   auto progress = [&] {
     const size_t d = done.load();
+    // On a terminal, a bar redrawn in place; otherwise a line every 10%.
+    if (!tty) {
+      if (d == total || (total >= 10 && d % (total / 10) == 0))
+        spdlog::info("{}/{} done ({} skipped, {} failed)", d, total, skipped.load(), failed.load());
+      return;
+    }
     const int bar = 40, filled = static_cast<int>(bar * d / std::max<size_t>(total, 1));
     std::fprintf(stderr, "\r[%s%s] %zu/%zu (%zu skipped, %zu failed)", std::string(filled, '=').c_str(),
                  std::string(bar - filled, ' ').c_str(), d, total, skipped.load(), failed.load());
@@ -225,7 +234,7 @@ int main(int argc, char** argv) {
   std::vector<std::thread> pool;
   for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
   for (auto& th : pool) th.join();
-  std::fprintf(stderr, "\n");
+  if (tty) std::fprintf(stderr, "\n");
   spdlog::info("{} written, {} skipped (already there), {} failed, under {}", total - skipped - failed,
                skipped.load(), failed.load(), output);
   return failed ? 1 : 0;
