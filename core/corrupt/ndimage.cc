@@ -64,9 +64,11 @@ std::vector<double> GaussianKernel(double sigma, double truncate) {
 
 ImageD GaussianFilter(const ImageD& in, double sigma_rows, double sigma_cols, BorderMode mode,
                       double truncate) {
-  ImageD cur = in;
+  const bool rows = sigma_rows > 1e-15, cols = sigma_cols > 1e-15;
+  if (!rows && !cols) return in;
+  ImageD cur;
   std::vector<double> buf;
-  if (sigma_rows > 1e-15) {
+  if (rows) {
     // Row-wise, but each output value sums exactly as correlate1d along the column does.
     const auto k = GaussianKernel(sigma_rows, truncate);
     const int r = static_cast<int>(k.size() / 2);
@@ -75,18 +77,19 @@ ImageD GaussianFilter(const ImageD& in, double sigma_rows, double sigma_cols, Bo
     const size_t row = size_t(in.w) * in.c;
     for (int y = 0; y < in.h; ++y) {
       double* o = &out.v[size_t(y) * row];
-      const double* c0 = &cur.v[size_t(y) * row];
+      const double* c0 = &in.v[size_t(y) * row];
       for (size_t i = 0; i < row; ++i) o[i] = c0[i] * fw[0];
       for (int jj = -r; jj < 0; ++jj) {
-        const double* a = &cur.v[size_t(ExtendIndex(y + jj, in.h, mode)) * row];
-        const double* b = &cur.v[size_t(ExtendIndex(y - jj, in.h, mode)) * row];
+        const double* a = &in.v[size_t(ExtendIndex(y + jj, in.h, mode)) * row];
+        const double* b = &in.v[size_t(ExtendIndex(y - jj, in.h, mode)) * row];
         const double wgt = fw[jj];
         for (size_t i = 0; i < row; ++i) o[i] += (a[i] + b[i]) * wgt;
       }
     }
     cur = std::move(out);
   }
-  if (sigma_cols > 1e-15) {
+  if (cols) {
+    const ImageD& src_img = rows ? cur : in;
     const auto k = GaussianKernel(sigma_cols, truncate);
     const int r = static_cast<int>(k.size() / 2);
     const double* fw = k.data() + r;
@@ -95,7 +98,7 @@ ImageD GaussianFilter(const ImageD& in, double sigma_rows, double sigma_cols, Bo
     const size_t row = size_t(in.w) * c;
     buf.resize(size_t(in.w + 2 * r) * c);
     for (int y = 0; y < in.h; ++y) {
-      const double* src = &cur.v[size_t(y) * row];
+      const double* src = &src_img.v[size_t(y) * row];
       for (int x = -r; x < in.w + r; ++x)
         for (int ch = 0; ch < c; ++ch) buf[size_t(x + r) * c + ch] = src[size_t(ExtendIndex(x, in.w, mode)) * c + ch];
       const double* e = buf.data() + size_t(r) * c;

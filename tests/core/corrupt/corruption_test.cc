@@ -95,14 +95,16 @@ TEST(CorruptionRegistryTest, ErrorsAreClear) {
 }
 
 TEST(CorruptionRegistryTest, AllCasesRunOnOddSizesAndKeepShape) {
-  for (const cv::Mat& img : {TestImage(96, 40), TestImage(33, 17)}) {
+  for (const cv::Mat& img : {TestImage(96, 40), TestImage(33, 17), TestImage(1, 1), TestImage(3, 2)}) {
     for (const auto& c : ListCorruptions())
       for (int s = 1; s <= 5; ++s) {
         auto r = Corrupt(img, c.name, s);
         ASSERT_TRUE(r.ok()) << c.name << " " << s << ": " << r.status();
         EXPECT_EQ(r->size(), img.size()) << c.name;
         EXPECT_EQ(r->type(), CV_8UC3) << c.name;
-        EXPECT_FALSE(Same(*r, img)) << c.name << " " << s << " did nothing";
+        if (img.cols > 8) {
+          EXPECT_FALSE(Same(*r, img)) << c.name << " " << s << " did nothing";
+        }
       }
   }
 }
