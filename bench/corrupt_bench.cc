@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <atomic>
+#include <ctime>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -66,7 +67,16 @@ void BM_All90(benchmark::State& state) {
   std::vector<std::pair<std::string, int>> cases;
   for (const auto& c : corrupt::ListCorruptions())
     for (int s = 1; s <= 5; ++s) cases.emplace_back(c.name, s);
+  // Process CPU seconds per pass: on a shared machine wall time includes waiting for the cores;
+  // cpu_s / threads is what the pass would take on `threads` idle cores.
+  auto cpu_now = [] {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
+  double cpu = 0;
   for (auto _ : state) {
+    const double c0 = cpu_now();
     std::atomic<size_t> next{0};
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t)
@@ -77,7 +87,9 @@ void BM_All90(benchmark::State& state) {
         }
       });
     for (auto& t : pool) t.join();
+    cpu += cpu_now() - c0;
   }
+  state.counters["cpu_s"] = cpu / state.iterations();
   state.SetLabel(std::to_string(cases.size()) + " cases");
 }
 
