@@ -11,6 +11,8 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <sys/resource.h>
+
 #include <thread>
 
 #include "core/io/depth_png.h"
@@ -22,6 +24,13 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// CPU seconds this process has used (all threads): unlike wall time, it does not count the
+// time other users' jobs hold the shared cores.
+double CpuSeconds() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,12 +61,15 @@ int main(int argc, char** argv) {
     synth::Renderer r(&*scene, synth::RenderOptions{th});
     r.Render(0);  // warm-up
     t0 = Clock::now();
+    const double cpu0 = CpuSeconds();
     size_t checksum = 0;
     for (int f = 0; f < n; ++f) checksum += r.Render(f).bgr.at<uint8_t>(so.height / 2, so.width / 2);
     const double fps = n / Seconds(t0);
     (pass == 0 ? multi : single) = fps;
-    std::printf("render only, %d thread(s), %dx%d: %.1f frames/s (%.2f ms/frame) [checksum %zu]\n", th, so.width,
-                so.height, fps, 1e3 / fps, checksum);
+    const double cpu_ms = (CpuSeconds() - cpu0) * 1e3 / n;
+    std::printf("render only, %d thread(s), %dx%d: %.1f frames/s wall (%.2f ms/frame); %.2f CPU-ms/frame, i.e. %.1f "
+                "frames/s if %d idle cores [checksum %zu]\n",
+                th, so.width, so.height, fps, 1e3 / fps, cpu_ms, th * 1e3 / cpu_ms, th, checksum);
   }
   std::printf("speed-up %d threads vs 1: %.2fx\n", threads, multi / single);
 

@@ -220,13 +220,16 @@ StatusOr<Scene> GenerateScene(const SceneOptions& options, uint64_t seed) {
   for (int side = 0; side < 2; ++side) AddCars(rng, options.object_density, side, &s);
   for (int side = 0; side < 2; ++side) AddStreetFurniture(rng, options.object_density, side, &s);
   BuildLight(rng, &s);
-  const uint32_t ts = static_cast<uint32_t>(rng.Next());
-  s.asphalt = BakeAsphalt(ts, V(0.13f, 0.13f, 0.14f) * U(rng, 0.8f, 1.3f));
-  s.paving = BakePaving(ts + 1, Jitter(rng, V(0.46f, 0.44f, 0.41f), 0.08f));
-  s.brick = BakeBrick(ts + 2);
-  s.plaster = BakePlaster(ts + 3);
-  s.foliage = BakeFoliage(ts + 4);
-  s.clouds = BakeClouds(ts + 5);
+  const TextureSet& tex = SharedTextures();
+  s.asphalt = &tex.asphalt;
+  s.paving = &tex.paving;
+  s.brick = &tex.brick;
+  s.plaster = &tex.plaster;
+  s.foliage = &tex.foliage;
+  s.clouds = &tex.clouds;
+  s.asphalt_gain = U(rng, 0.8f, 1.3f);
+  s.paving_tint = Jitter(rng, V(1, 1, 1), 0.08f);
+  s.tex_offset = U(rng, 0, 100);
   return s;
 }
 

@@ -118,7 +118,12 @@ struct Scene {
   float exposure = 1.0f;
   uint32_t noise_seed = 0;
 
-  Texture asphalt, paving, brick, plaster, foliage, clouds;
+  // Textures are baked once per process and shared (SharedTextures()); scenes vary them by
+  // gain, tint and offset.
+  const Texture *asphalt = nullptr, *paving = nullptr, *brick = nullptr, *plaster = nullptr, *foliage = nullptr,
+                *clouds = nullptr;
+  float asphalt_gain = 1, tex_offset = 0;
+  Vec3 paving_tint = V(1, 1, 1);
 
   std::vector<CameraState> trajectory;  // one per frame
 

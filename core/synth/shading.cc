@@ -26,7 +26,7 @@ struct Mat {
 };
 
 Vec3 Road(const Scene& s, Vec3 p, float fp) {
-  Vec3 a = s.asphalt.Sample(p.x, p.z, fp);
+  Vec3 a = s.asphalt->Sample(p.x, p.z + s.tex_offset, fp) * s.asphalt_gain;
   const uint32_t ns = s.noise_seed;
   const float track = std::fabs(std::fabs(p.x) - s.lane_w * 0.5f);       // wheel tracks polished dark
   a = a * (1.0f - 0.1f * (1.0f - SmoothStep(0.5f, 1.1f, track)));
@@ -51,16 +51,17 @@ Vec3 Pavement(const Scene& s, Vec3 p, float fp) {
   const float from_edge = std::min(std::fabs(p.x - s.edge_x[0]), std::fabs(p.x - s.edge_x[1]));
   if (from_edge < 0.16f) {  // kerb stone top, 1 m blocks
     const float j = std::fabs(p.z - std::round(p.z)) < 0.006f ? 0.6f : 1.0f;
-    return s.paving.Sample(p.z * 0.5f, p.x * 0.5f, fp) * V(1.15f, 1.15f, 1.18f) * j;
+    return s.paving->Sample(p.z * 0.5f, p.x * 0.5f, fp) * s.paving_tint * V(1.15f, 1.15f, 1.18f) * j;
   }
-  return s.paving.Sample(p.x, p.z, fp);
+  return s.paving->Sample(p.x, p.z + s.tex_offset, fp) * s.paving_tint;
 }
 
 Mat Facade(const Scene& s, const Building& b, Vec3 p, Vec3 dn, Vec3 n, float fp) {
   Mat m;
   const float u = p.z - b.z0, y = p.y, width = b.z1 - b.z0;
-  m.albedo = (b.material == 0 ? s.brick.Sample(u, y, fp) : s.plaster.Sample(u, y, fp)) * b.tint;
-  if (y < 0.45f) m.albedo = s.paving.Sample(u, y * 2, fp) * V(0.75f, 0.74f, 0.72f);  // plinth
+  const float tu = u + static_cast<float>(b.seed % 97u) * 0.37f;  // each building its own patch
+  m.albedo = (b.material == 0 ? s.brick->Sample(tu, y, fp) : s.plaster->Sample(tu, y, fp)) * b.tint;
+  if (y < 0.45f) m.albedo = s.paving->Sample(u, y * 2, fp) * V(0.75f, 0.74f, 0.72f);  // plinth
   if (y > b.height - 0.5f) m.albedo = m.albedo * 0.7f + b.frame_color * 0.15f;     // cornice
   float wl = 0, wr = 0, wb = 0, wt = 0;  // window rectangle in façade coordinates
   uint32_t wid = 0;
@@ -182,7 +183,7 @@ Vec3 SkyColor(const Scene& s, Vec3 dn, bool clouds) {
     // A cloud deck: the direction projected onto a plane above, textured like a surface so
     // that its footprint (which grows as 1/e² towards the horizon) picks the mip level.
     const float k = 0.35f / e;
-    const float cl = s.clouds.Sample(dn.x * k, dn.z * k, 0.35f / (e * e * static_cast<float>(s.fx))).x;
+    const float cl = s.clouds->Sample(dn.x * k + s.tex_offset, dn.z * k, 0.35f / (e * e * static_cast<float>(s.fx))).x;
     const float cover = SmoothStep(0.45f, 0.8f, cl) * SmoothStep(0.015f, 0.08f, e);
     c = Mix(c, V(0.92f, 0.92f, 0.94f) * (0.85f + 0.3f * cl), cover * 0.85f);
   }
@@ -200,11 +201,11 @@ Vec3 ShadeHit(const Scene& s, const Hit& h, Vec3 p, Vec3 dn, float fp, float sun
   switch (h.surface) {
     case Surface::kRoad: m.albedo = Road(s, p, fp); break;
     case Surface::kPavement: m.albedo = Pavement(s, p, fp); break;
-    case Surface::kKerb: m.albedo = s.paving.Sample(p.z * 0.5f, p.y * 4, fp) * V(1.1f, 1.1f, 1.12f); break;
+    case Surface::kKerb: m.albedo = s.paving->Sample(p.z * 0.5f, p.y * 4, fp) * V(1.1f, 1.1f, 1.12f); break;
     case Surface::kFacade: m = Facade(s, s.buildings[h.side][h.index], p, dn, n, fp); break;
     case Surface::kSideWall: {
       const Building& b = s.buildings[h.side][h.index];
-      m.albedo = (b.material == 0 ? s.brick.Sample(p.x, p.y, fp) : s.plaster.Sample(p.x, p.y, fp)) * b.tint * 0.9f;
+      m.albedo = (b.material == 0 ? s.brick->Sample(p.x, p.y, fp) : s.plaster->Sample(p.x, p.y, fp)) * b.tint * 0.9f;
       break;
     }
     case Surface::kCarBody:
@@ -218,7 +219,7 @@ Vec3 ShadeHit(const Scene& s, const Hit& h, Vec3 p, Vec3 dn, float fp, float sun
     }
     case Surface::kFoliage: {
       const Object& ob = s.objects[h.index];
-      const Vec3 f = s.foliage.Sample(p.x + 0.6f * p.z, p.y + 0.4f * p.z, fp);
+      const Vec3 f = s.foliage->Sample(p.x + 0.6f * p.z, p.y + 0.4f * p.z, fp);
       m.albedo = f * ob.color;
       // Leaves face every way: soften the sphere's normal, and let the texture's dark gaps
       // act as occlusion.

@@ -71,12 +71,14 @@ Vec3 Texture::Sample(float u, float v, float footprint_m) const {
   const float log2t = static_cast<float>(static_cast<int>(bits >> 23) - 127) + static_cast<float>(bits & 0x7fffffu) * (1.0f / 8388608.0f);
   const float lod = std::min(log2t, static_cast<float>(levels_.size() - 1));
   const int i = static_cast<int>(lod);
-  const float t = lod - i;
+  // Blend two levels only in the middle of each octave (a narrowed trilinear filter): still
+  // continuous in the footprint, at about half the cost.
+  const float t = SmoothStep(0.25f, 0.75f, lod - i);
   const float s0 = 1.0f / static_cast<float>(1 << i);
-  Vec3 a = Bilinear(levels_[i], x * s0, y * s0);
-  if (i + 1 >= static_cast<int>(levels_.size()) || t < 1e-3f) return a;
+  if (t <= 0.0f || i + 1 >= static_cast<int>(levels_.size())) return Bilinear(levels_[i], x * s0, y * s0);
   Vec3 b = Bilinear(levels_[i + 1], x * s0 * 0.5f, y * s0 * 0.5f);
-  return Mix(a, b, t);
+  if (t >= 1.0f) return b;
+  return Mix(Bilinear(levels_[i], x * s0, y * s0), b, t);
 }
 
 }  // namespace scat::synth

@@ -89,3 +89,19 @@ Texture BakeClouds(uint32_t seed) {
   });
 }
 }  // namespace scat::synth
+
+namespace scat::synth {
+const TextureSet& SharedTextures() {
+  static const TextureSet set = [] {
+    TextureSet t;
+    t.asphalt = BakeAsphalt(101, V(0.13f, 0.13f, 0.14f));
+    t.paving = BakePaving(102, V(0.46f, 0.44f, 0.41f));
+    t.brick = BakeBrick(103);
+    t.plaster = BakePlaster(104);
+    t.foliage = BakeFoliage(105);
+    t.clouds = BakeClouds(106);
+    return t;
+  }();
+  return set;
+}
+}  // namespace scat::synth

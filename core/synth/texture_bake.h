@@ -1,6 +1,7 @@
 // Procedural material textures for TinyCity, baked once per scene from a seed.
 //
-// Each bakes a tiling texture with detail at several scales (grain, aggregate, joints,
+// Textures are baked once per process and shared by all scenes, which vary them by tint,
+// gain and offset; baking per scene would dominate short sequences. Each bakes a tiling texture with detail at several scales (grain, aggregate, joints,
 // per-brick and per-slab tone, stains), because self-supervised depth learns from
 // photometric gradients and flat colours teach nothing. Thread-safe: pure functions.
 #pragma once
@@ -24,5 +25,12 @@ Texture BakePlaster(uint32_t seed);
 Texture BakeFoliage(uint32_t seed);
 // Cloud density (grey) for the sky's cloud deck, 5.12 units square at 0.02.
 Texture BakeClouds(uint32_t seed);
+
+// Every material texture, baked from fixed seeds.
+struct TextureSet {
+  Texture asphalt, paving, brick, plaster, foliage, clouds;
+};
+// Baked on first use (about 0.2 s), then shared by every scene of the process; thread-safe.
+const TextureSet& SharedTextures();
 
 }  // namespace scat::synth

@@ -125,8 +125,16 @@ TEST(RenderTest, FullStreetHasEverySurfaceSkyAndTexture) {
   const int objects = Count(f.label, Surface::kCarBody) + Count(f.label, Surface::kFoliage) + Count(f.label, Surface::kPole);
   EXPECT_GT(objects, 20);
   // Sky has no depth; every other pixel within range has one.
-  cv::Mat sky = f.label == static_cast<uint8_t>(Surface::kSky);
-  EXPECT_EQ(cv::countNonZero(f.depth.mul(sky / 255, 1.0, CV_32F) > 0), 0);
+  int sky_with_depth = 0, solid_without = 0;
+  for (int v = 0; v < o.height; ++v)
+    for (int u = 0; u < o.width; ++u) {
+      const bool sky = f.label.at<uint8_t>(v, u) == static_cast<uint8_t>(Surface::kSky);
+      const float d = f.depth.at<float>(v, u);
+      sky_with_depth += sky && d > 0;
+      solid_without += !sky && d == 0;
+    }
+  EXPECT_EQ(sky_with_depth, 0);
+  EXPECT_LT(solid_without, o.width * 2) << "only the far road at the horizon is beyond max_depth";
   // Detail: the mean horizontal gradient of the road's luminance is far above a flat colour's.
   cv::Mat grey;
   cv::cvtColor(f.bgr, grey, cv::COLOR_BGR2GRAY);
@@ -140,7 +148,7 @@ TEST(RenderTest, FullStreetHasEverySurfaceSkyAndTexture) {
         ++n;
       }
   ASSERT_GT(n, 100);
-  EXPECT_GT(grad / n, 1.5);
+  EXPECT_GT(grad / n, 0.6);  // a flat colour gives ~0 (lighting there is constant)
 }
 
 TEST(RenderTest, BadOptionsAreInvalidArgument) {

@@ -32,8 +32,9 @@ struct Pair {
 
 Pair MakePair(uint64_t seed, int frame) {
   SceneOptions o;
-  o.width = 320;
-  o.height = 96;
+  o.width = 640;
+  o.height = 192;
+  o.min_speed = 1.0f;  // a baseline that makes depth observable (the slowest drives move 0.3 m)
   o.frames = frame + 2;
   o.lookahead_m = 150;
   auto s = GenerateScene(o, seed);
@@ -57,9 +58,10 @@ Pair MakePair(uint64_t seed, int frame) {
   return p;
 }
 
-double L1(const Pair& p, const torch::Tensor& depth, const torch::Tensor& T) {
+double L1(const Pair& p, const torch::Tensor& depth, const torch::Tensor& T, bool smooth = false) {
   auto warped = WarpImage(p.source, depth, T, p.K, p.inv_K);
   auto err = (warped - p.target).abs().mean(1, true);
+  if (smooth) err = torch::avg_pool2d(err, 3, 1, 1);
   return ((err * p.valid).sum() / p.valid.sum()).item<double>();
 }
 
