@@ -161,7 +161,19 @@ void TraceStatic(const Scene& s, Vec3 o, Vec3 d, Hit* h) {
   if (tw > 0 && tw < h->t) *h = {tw, V(0, 0, d.z > 0 ? -1.f : 1.f), Surface::kSideWall, hb, side};
 }
 
-bool Shadowed(const Scene& s, Vec3 p, const uint16_t* casters, int n_casters) {
+// Whether the ray segment (t_min, t_max) meets the box at all (also from inside): the cheap
+// rejection before the exact object test.
+inline bool SegmentMeetsBox(Vec3 o, Vec3 inv, const Aabb& b, float t_min, float t_max) {
+  float t0 = (b.lo.x - o.x) * inv.x, t1 = (b.hi.x - o.x) * inv.x;
+  float tn = std::min(t0, t1), tf = std::max(t0, t1);
+  t0 = (b.lo.y - o.y) * inv.y, t1 = (b.hi.y - o.y) * inv.y;
+  tn = std::max(tn, std::min(t0, t1)), tf = std::min(tf, std::max(t0, t1));
+  t0 = (b.lo.z - o.z) * inv.z, t1 = (b.hi.z - o.z) * inv.z;
+  tn = std::max(tn, std::min(t0, t1)), tf = std::min(tf, std::max(t0, t1));
+  return tn <= tf && tf > t_min && tn < t_max;
+}
+
+bool Shadowed(const Scene& s, Vec3 p, Vec3 inv_l, const uint16_t* casters, int n_casters) {
   const Vec3 L = s.sun_dir;
   if (std::fabs(L.x) > 1e-6f) {
     const int side = L.x > 0 ? 1 : 0;
@@ -176,10 +188,10 @@ bool Shadowed(const Scene& s, Vec3 p, const uint16_t* casters, int n_casters) {
       }
     }
   }
-  const Vec3 inv = V(1.0f / L.x, 1.0f / L.y, 1.0f / L.z);
   for (int k = 0; k < n_casters; ++k) {
+    if (!SegmentMeetsBox(p, inv_l, s.objects[casters[k]].box, 1e-3f, 1e30f)) continue;
     Hit h;
-    if (IntersectObject(s, casters[k], p, L, inv, 1e-3f, &h)) return true;
+    if (IntersectObject(s, casters[k], p, L, inv_l, 1e-3f, &h)) return true;
   }
   return false;
 }
@@ -187,6 +199,7 @@ bool Shadowed(const Scene& s, Vec3 p, const uint16_t* casters, int n_casters) {
 void RenderTileRow(const Scene& s, const Camera& c, const TileLists& prim, const TileLists& shad, int ty,
                    RenderedFrame* out) {
   const float max_depth = s.options.max_depth_m;
+  const Vec3 inv_l = V(1.0f / s.sun_dir.x, 1.0f / s.sun_dir.y, 1.0f / s.sun_dir.z);
   for (int tx = 0; tx < c.tx; ++tx) {
     const int tile = ty * c.tx + tx;
     const uint16_t* objs = prim.items.data() + prim.start[tile];
@@ -206,7 +219,8 @@ void RenderTileRow(const Scene& s, const Camera& c, const TileLists& prim, const
         TraceStatic(s, c.o, d, &h);
         if (n_objs > 0) {
           const Vec3 inv = V(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
-          for (int k = 0; k < n_objs; ++k) IntersectObject(s, objs[k], c.o, d, inv, kNear, &h);
+          for (int k = 0; k < n_objs; ++k)
+            if (SegmentMeetsBox(c.o, inv, s.objects[objs[k]].box, kNear, h.t)) IntersectObject(s, objs[k], c.o, d, inv, kNear, &h);
         }
         const float len = Length(d);
         const Vec3 dn = d * (1.0f / len);
@@ -219,7 +233,7 @@ void RenderTileRow(const Scene& s, const Camera& c, const TileLists& prim, const
           const float cosv = std::max(0.05f, std::fabs(Dot(dn, h.n)));
           const float fp = h.t * len / c.fx / std::sqrt(cosv);
           float vis = 0;
-          if (Dot(h.n, s.sun_dir) > 0) vis = Shadowed(s, p + h.n * 2e-3f, casters, n_casters) ? 0.0f : 1.0f;
+          if (Dot(h.n, s.sun_dir) > 0) vis = Shadowed(s, p + h.n * 2e-3f, inv_l, casters, n_casters) ? 0.0f : 1.0f;
           col = ApplyHaze(s, ShadeHit(s, h, p, dn, fp, vis), h.t * len);
           depth[u] = h.t <= max_depth ? h.t : 0.0f;
         }

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/io/depth_png.h"
 #include "core/synth/renderer.h"
@@ -53,6 +54,8 @@ TEST(RenderTest, RoadDepthIsCameraHeightTimesFyOverRowOffset) {
         worst_png = std::max(worst_png, std::fabs(q.at<float>(v, u) - expect));
         ++n;
       }
+    std::printf("road, yaw %.2f: %d pixels, max relative depth error %.2e, max PNG error %.2e m\n", yaw, n, worst,
+                worst_png);
     EXPECT_GT(n, o.width * o.height / 5) << "the road should fill the lower image";
     EXPECT_LT(worst, 2e-6) << "yaw " << yaw;         // float rounding only
     EXPECT_LE(worst_png, 0.5 / 256 + 1e-4) << "yaw " << yaw;  // the PNG's quantisation step
@@ -79,6 +82,7 @@ TEST(RenderTest, FacadeFacedSquarelyIsAtItsDistanceEverywhere) {
         worst = std::max(worst, std::fabs(f.depth.at<float>(v, u) - dist));
         ++n;
       }
+  std::printf("facade at %.3f m: %d pixels, max depth error %.2e m\n", dist, n, worst);
   EXPECT_GT(n, o.width * o.height / 2);
   EXPECT_LT(worst, 1e-4 * dist);
 }
@@ -100,6 +104,7 @@ TEST(RenderTest, FacadeSeenAlongTheStreetHasPlaneDepth) {
       worst = std::max(worst, std::fabs(f.depth.at<float>(v, u) - expect) / expect);
       ++n;
     }
+  std::printf("facades along the street: %d pixels, max relative depth error %.2e\n", n, worst);
   EXPECT_GT(n, 200);
   EXPECT_LT(worst, 1e-5);
 }
