@@ -31,11 +31,6 @@ using namespace scat;
 
 namespace {
 
-bool IsImage(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), ::tolower);
-  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".ppm";
-}
 
 struct Input {
   fs::path path;  // to read
@@ -65,7 +60,7 @@ StatusOr<std::vector<Input>> ListInputs(const std::string& input, const std::str
   }
   if (fs::is_directory(input, ec)) {
     for (auto it = fs::recursive_directory_iterator(input, ec); it != fs::recursive_directory_iterator(); ++it)
-      if (it->is_regular_file() && IsImage(it->path())) {
+      if (it->is_regular_file() && HasImageExtension(it->path().string())) {
         fs::path rel = fs::relative(it->path(), input);
         out.push_back({it->path(), rel.replace_extension(".png")});
       }

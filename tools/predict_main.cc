@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 using namespace scat;
 
 namespace {
-bool IsImage(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), ::tolower);
-  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".ppm" || e == ".tif" || e == ".tiff";
-}
 
 Status PredictOne(const DepthEstimator& est, const fs::path& in, const fs::path& out_dir,
                   const std::set<std::string>& formats) {
@@ -67,7 +62,7 @@ int main(int argc, char** argv) {
   std::error_code ec;
   if (fs::is_directory(input, ec)) {
     for (const auto& e : fs::directory_iterator(input, ec))
-      if (e.is_regular_file() && IsImage(e.path())) inputs.push_back(e.path());
+      if (e.is_regular_file() && HasImageExtension(e.path().string())) inputs.push_back(e.path());
     std::sort(inputs.begin(), inputs.end());
     if (inputs.empty()) {
       spdlog::error("no images (png, jpg, bmp, ppm, tif) in {}", input);

@@ -2,6 +2,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <vector>
 
 #include "core/io/file.h"
@@ -83,6 +86,12 @@ StatusOr<cv::Mat> ReadImage(const std::string& path, const ImageLimits& limits) 
   auto img = DecodeImage(bytes, limits);
   if (!img.ok()) return img.status().WithContext(path);
   return img;
+}
+
+bool HasImageExtension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".ppm" || e == ".tif" || e == ".tiff";
 }
 
 StatusOr<std::string> EncodePng(const cv::Mat& image) {

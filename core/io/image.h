@@ -37,6 +37,10 @@ StatusOr<cv::Mat> DecodeImage(std::string_view bytes, const ImageLimits& limits 
 // Reads and decodes a file. NOT_FOUND when missing.
 StatusOr<cv::Mat> ReadImage(const std::string& path, const ImageLimits& limits = {});
 
+// Whether a file name has an image extension this project reads (png, jpg, jpeg, bmp, ppm,
+// tif, tiff; case-insensitive). Used by the tools that take a folder of images.
+bool HasImageExtension(const std::string& path);
+
 // Encodes to PNG (any depth OpenCV's PNG writer takes: 8/16-bit, 1/3/4 channels).
 StatusOr<std::string> EncodePng(const cv::Mat& image);
 

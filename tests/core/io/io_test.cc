@@ -111,6 +111,14 @@ TEST(ImageTest, BadInputsGetSpecificErrors) {
   EXPECT_NE(big.status().message().find("64x64"), std::string::npos);
 }
 
+TEST(ImageTest, ImageExtensions) {
+  EXPECT_TRUE(HasImageExtension("dir/0000000000.png"));
+  EXPECT_TRUE(HasImageExtension("A.JPEG"));
+  EXPECT_TRUE(HasImageExtension("x.tiff"));
+  EXPECT_FALSE(HasImageExtension("calib_cam_to_cam.txt"));
+  EXPECT_FALSE(HasImageExtension("png"));
+}
+
 TEST(DepthPngTest, KittiConventionRoundTrip) {
   TempDir dir;
   cv::Mat d(2, 3, CV_32FC1);
