@@ -9,6 +9,7 @@
 
 #include "core/corrupt/corruption.h"
 #include "core/io/image.h"
+#include "tests/core/corrupt/read_rgb.h"
 #include "tests/test_util.h"
 
 namespace scat::corrupt {
@@ -17,14 +18,7 @@ namespace fs = std::filesystem;
 
 const char* kFrame = "data/kitti_raw_clip/2011_09_26/2011_09_26_drive_clip_sync/image_02/data/0000000000.png";
 
-cv::Mat ReadRgb(const std::string& path) {
-  auto m = ReadImage(path);
-  EXPECT_TRUE(m.ok()) << m.status();
-  if (!m.ok()) return {};
-  cv::Mat rgb;
-  cv::cvtColor(*m, rgb, cv::COLOR_BGR2RGB);
-  return rgb;
-}
+using ::scat::testing::ReadRgb;
 
 TEST(LanczosTest, ResizingTheRawFrameGivesTheReferenceCleanFrame) {
   SCAT_REQUIRE_SHARED(kFrame);

@@ -17,6 +17,7 @@
 
 #include "core/corrupt/corruption.h"
 #include "core/io/image.h"
+#include "tests/core/corrupt/read_rgb.h"
 #include "tests/test_util.h"
 
 namespace scat::corrupt {
@@ -43,14 +44,7 @@ double Psnr(const cv::Mat& a, const cv::Mat& b) {
   return mse == 0 ? INFINITY : 10 * std::log10(255. * 255. / mse);
 }
 
-cv::Mat ReadRgb(const std::string& path) {
-  auto m = ReadImage(path);
-  EXPECT_TRUE(m.ok()) << m.status();
-  if (!m.ok()) return {};
-  cv::Mat rgb;
-  cv::cvtColor(*m, rgb, cv::COLOR_BGR2RGB);
-  return rgb;
-}
+using ::scat::testing::ReadRgb;
 
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream f(path);
