@@ -23,6 +23,7 @@ add_compile_definitions(SCAT_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(core)
 add_subdirectory(tools)
+add_subdirectory(trainer)
 if(SCAT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -15,19 +15,52 @@ function(scat_apply_conventions target)
   endif()
 endfunction()
 
-# scat_binary(<name> <sources...>): a tool linked against the core library, in build/bin.
+# scat_binary(<name> <sources...> [LIBS l...]): a tool linked against the core library (and
+# LIBS), in build/bin.
 function(scat_binary name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE scat_core CLI11::CLI11)
+  cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${B_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE scat_core CLI11::CLI11 ${B_LIBS})
   scat_apply_conventions(${name})
 endfunction()
 
-# scat_test(<name> <sources...> [LABELS l...]): one GoogleTest binary, one ctest entry.
-# One entry per binary rather than per TEST: every process start loads LibTorch (~2 s).
+# scat_component(<folder-dir> <library> [LIBS l...]): the usual shape of a top-level folder.
+# Every .cc below the folder that is not a *_main.cc joins the static library <library>
+# (linked PUBLIC to scat_core and LIBS); every <name>_main.cc directly in the folder becomes
+# build/bin/scat-<name> linked against <library>.
+function(scat_component dir library)
+  cmake_parse_arguments(C "" "" "LIBS" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${dir}/*.cc)
+  list(FILTER srcs EXCLUDE REGEX "_main\\.cc$")
+  if(srcs)
+    add_library(${library} STATIC ${srcs})
+    target_link_libraries(${library} PUBLIC scat_core ${C_LIBS})
+    scat_apply_conventions(${library})
+  else()  # a folder that has only command lines so far
+    add_library(${library} INTERFACE)
+    target_link_libraries(${library} INTERFACE scat_core ${C_LIBS})
+  endif()
+  scat_mains(${dir} LIBS ${library})
+endfunction()
+
+# scat_mains(<dir> [LIBS l...]): each <dir>/<name>_main.cc becomes build/bin/scat-<name>.
+function(scat_mains dir)
+  cmake_parse_arguments(M "" "" "LIBS" ${ARGN})
+  file(GLOB mains CONFIGURE_DEPENDS ${dir}/*_main.cc)
+  foreach(main ${mains})
+    get_filename_component(stem ${main} NAME_WE)
+    string(REGEX REPLACE "_main$" "" stem ${stem})
+    string(REPLACE "_" "-" name "scat-${stem}")
+    scat_binary(${name} ${main} LIBS ${M_LIBS})
+  endforeach()
+endfunction()
+
+# scat_test(<name> <sources...> [LABELS l...] [LIBS l...]): one GoogleTest binary, one ctest
+# entry. One entry per binary rather than per TEST: every process start loads LibTorch (~2 s).
 function(scat_test name)
-  cmake_parse_arguments(T "" "" "LABELS;DEPENDS" ${ARGN})
+  cmake_parse_arguments(T "" "" "LABELS;DEPENDS;LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE scat_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE scat_core ${T_LIBS} GTest::gtest GTest::gtest_main)
   scat_apply_conventions(${name})
   add_test(NAME ${name} COMMAND ${name} --gtest_brief=1 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES
