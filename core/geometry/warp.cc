@@ -28,8 +28,10 @@ torch::Tensor Project3D(const torch::Tensor& points, const torch::Tensor& K, con
   auto cam = torch::matmul(P, points);  // (B, 3, HW)
   auto pix = cam.slice(1, 0, 2) / (cam.slice(1, 2, 3) + 1e-7);
   pix = pix.view({B, 2, height, width}).permute({0, 2, 3, 1});
-  auto scale = torch::tensor({1.0 / (width - 1), 1.0 / (height - 1)}, points.options());
-  return (pix * scale - 0.5) * 2;
+  // Divide (not multiply by the reciprocal), as the reference does: the grid is what the
+  // photometric error is most sensitive to.
+  auto extent = torch::tensor({static_cast<double>(width - 1), static_cast<double>(height - 1)}, points.options());
+  return (pix / extent - 0.5) * 2;
 }
 
 torch::Tensor SampleWithGrid(const torch::Tensor& source, const torch::Tensor& grid) {

@@ -1,0 +1,27 @@
+// Photometric pieces of the Monodepth2 loss (REFERENCE §2):
+//
+//   SsimError(x, y)        = clamp((1 − SSIM(x, y)) / 2, 0, 1) per channel, SSIM over 3x3
+//                            average pooling of reflection-padded inputs, C1 = 0.01², C2 = 0.03²
+//   PhotometricError(p, t) = 0.85 · mean_c SsimError + 0.15 · mean_c |p − t|      (B, 1, H, W)
+//   EdgeAwareSmoothness(d, I): mean |∂x d| e^{−mean_c |∂x I|} + mean |∂y d| e^{−mean_c |∂y I|}
+//
+// Batched, differentiable, device-following. Inputs are float (B, C, H, W); no checks beyond
+// LibTorch's own (callers are the loss and the trainer, which build matching shapes).
+#pragma once
+
+#include <torch/types.h>
+
+namespace scat::loss {
+
+// Weight of the SSIM term in PhotometricError (the L1 term gets 1 − this).
+inline constexpr double kSsimWeight = 0.85;
+
+torch::Tensor SsimError(const torch::Tensor& x, const torch::Tensor& y);
+
+torch::Tensor PhotometricError(const torch::Tensor& pred, const torch::Tensor& target,
+                               double ssim_weight = kSsimWeight);
+
+// `disp` (B, 1, H, W), `image` (B, C, H, W) at the same size. Returns a scalar.
+torch::Tensor EdgeAwareSmoothness(const torch::Tensor& disp, const torch::Tensor& image);
+
+}  // namespace scat::loss

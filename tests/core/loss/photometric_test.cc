@@ -1,0 +1,97 @@
+// Loss pieces against hand-computed values.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "core/geometry/intrinsics.h"
+#include "core/geometry/pose.h"
+#include "core/loss/monodepth_loss.h"
+#include "core/loss/photometric.h"
+
+namespace scat::loss {
+namespace {
+
+torch::Tensor Noise(int64_t h, int64_t w, uint64_t seed) {
+  auto gen = at::detail::createCPUGenerator(seed);
+  return torch::rand({1, 3, h, w}, gen, torch::kFloat);
+}
+
+TEST(SsimErrorTest, IdenticalImagesHaveZeroError) {
+  auto x = Noise(16, 20, 1);
+  EXPECT_LT(SsimError(x, x).abs().max().item<double>(), 1e-6);
+  EXPECT_LT(PhotometricError(x, x).abs().max().item<double>(), 1e-6);
+}
+
+TEST(SsimErrorTest, ConstantImagesFollowTheClosedForm) {
+  // Constant images a and b: sigma = 0, SSIM = (2ab + C1) / (a² + b² + C1).
+  const double a = 0.2, b = 0.7, c1 = 1e-4;
+  // In double: float32 leaves E[x²] − μ² ~1e-8 off zero, which C2 = 9e-4 turns into ~1e-5.
+  auto x = torch::full({1, 3, 8, 8}, a, torch::kDouble), y = torch::full({1, 3, 8, 8}, b, torch::kDouble);
+  const double ssim = (2 * a * b + c1) / (a * a + b * b + c1);
+  const double expected = (1 - ssim) / 2;
+  EXPECT_NEAR(SsimError(x, y).mean().item<double>(), expected, 1e-6);
+  EXPECT_NEAR(PhotometricError(x, y).mean().item<double>(), 0.85 * expected + 0.15 * 0.5, 1e-6);
+}
+
+TEST(PhotometricErrorTest, KnownL1WhenSsimWeightIsZero) {
+  auto x = Noise(10, 12, 2);
+  auto y = x + 0.125;
+  auto e = PhotometricError(x, y, /*ssim_weight=*/0);
+  EXPECT_EQ(e.sizes(), (std::vector<int64_t>{1, 1, 10, 12}));
+  EXPECT_NEAR(e.min().item<double>(), 0.125, 1e-6);
+  EXPECT_NEAR(e.max().item<double>(), 0.125, 1e-6);
+}
+
+TEST(SmoothnessTest, ConstantDisparityIsZeroAndAStepIsKnown) {
+  auto img = Noise(8, 8, 3);
+  EXPECT_EQ(EdgeAwareSmoothness(torch::full({1, 1, 8, 8}, 0.4), img).item<double>(), 0.0);
+  // One vertical step of height 1 between columns 3 and 4 on a flat image: |∂x d| is 1 in one
+  // of the 7 column pairs, ∂y d is 0, the edge weight is e^0 = 1 → 1/7.
+  auto step = torch::zeros({1, 1, 8, 8});
+  step.index_put_({torch::indexing::Slice(), torch::indexing::Slice(), torch::indexing::Slice(),
+                   torch::indexing::Slice(4)},
+                  1.0);
+  EXPECT_NEAR(EdgeAwareSmoothness(step, torch::full({1, 3, 8, 8}, 0.5)).item<double>(), 1.0 / 7, 1e-6);
+  // An image edge at the same place damps it by e^{-|Δ|}.
+  auto edge_img = torch::zeros({1, 3, 8, 8});
+  edge_img.index_put_({torch::indexing::Slice(), torch::indexing::Slice(), torch::indexing::Slice(),
+                       torch::indexing::Slice(4)},
+                      0.5);
+  EXPECT_NEAR(EdgeAwareSmoothness(step, edge_img).item<double>(), std::exp(-0.5) / 7, 1e-6);
+}
+
+// A static pair (the source equals the target) with a random depth: the identity error is 0
+// everywhere, so auto-masking selects identity at (nearly) every pixel and the minimum is 0.
+TEST(MonodepthLossTest, AutomaskPicksIdentityOnAStaticPair) {
+  const int h = 32, w = 64;
+  auto target = Noise(h, w, 4);
+  auto K = IntrinsicsMatrix({}, w, h).unsqueeze(0);
+  LossInputs in;
+  in.target = target;
+  in.sources = {target.clone(), target.clone()};
+  auto aa = torch::tensor({0.0f, 0.02f, 0.0f}).view({1, 1, 3});
+  auto t = torch::tensor({0.0f, 0.0f, 0.3f}).view({1, 1, 3});
+  in.transforms = {TransformFromParameters(aa, t, true), TransformFromParameters(aa, t, false)};
+  in.K = K;
+  in.inv_K = torch::inverse(K);
+  for (int s = 0; s < 4; ++s) {
+    in.disparities.push_back(torch::rand({1, 1, h >> s, w >> s}));
+    in.target_pyramid.push_back(torch::nn::functional::interpolate(
+        target, torch::nn::functional::InterpolateFuncOptions()
+                    .size(std::vector<int64_t>{h >> s, w >> s})
+                    .mode(torch::kArea)));
+  }
+  MonodepthLossOptions opt;
+  opt.identity_noise = 0;
+  opt.smoothness_weight = 0;
+  auto out = MonodepthLoss(in, opt);
+  for (const auto& s : out.scales) {
+    EXPECT_GT(s.identity_fraction, 0.999);
+    EXPECT_LT(s.min_reprojection.item<double>(), 1e-6);
+  }
+  // Without auto-masking the same pair costs the warping error.
+  opt.automask = false;
+  EXPECT_GT(MonodepthLoss(in, opt).total.item<double>(), 0.01);
+}
+
+}  // namespace
+}  // namespace scat::loss
