@@ -1,0 +1,72 @@
+// MonoDataset: SampleRefs → training tensors, as Monodepth2's loader makes them.
+//
+// For each sample: every frame is read (limits checked from the header), converted to RGB and
+// resized to the training size with Pillow's Lanczos filter (core/corrupt ResizeLanczos, the
+// filter Monodepth2's loader uses); the target's pyramid is made scale by scale from the
+// previous one with the same filter. Augmentation (augment.h) is drawn from
+// (seed, epoch, index). A flip mirrors cx (cx' = 1 − cx, normalised) so that non-centred
+// calibrations stay right.
+//
+// Thread-safety: Get() is const and may run concurrently (the data loader's workers do).
+#pragma once
+
+#include <torch/types.h>
+
+#include <vector>
+
+#include "core/util/status.h"
+#include "trainer/data/augment.h"
+#include "trainer/data/samples.h"
+
+namespace scat::train {
+
+struct DatasetOptions {
+  // Training size, multiples of 32. Defaults: 640 x 192 (the reference).
+  int width = 640;
+  int height = 192;
+  // Pyramid levels of the target for the loss (scale 0 included). Default: 4.
+  int num_scales = 4;
+  // Apply augmentation (training) or not (validation). Default: true.
+  bool augment = true;
+  // Default: Monodepth2's (see AugmentOptions).
+  AugmentOptions augment_options;
+  // Seed of the augmentation draws. Default: 0.
+  uint64_t seed = 0;
+};
+
+struct Sample {
+  torch::Tensor frames;      // (F, 3, H, W) float RGB [0, 1], frame-id order, un-jittered
+  torch::Tensor frames_aug;  // (F, 3, H, W) the networks' input (jittered when drawn)
+  std::vector<torch::Tensor> target_pyramid;  // (3, H/2^s, W/2^s), s = 0..num_scales−1
+  torch::Tensor K;           // (4, 4) at H x W, after any flip
+};
+
+struct Batch {
+  torch::Tensor frames, frames_aug;           // (B, F, 3, H, W)
+  std::vector<torch::Tensor> target_pyramid;  // (B, 3, H/2^s, W/2^s)
+  torch::Tensor K, inv_K;                     // (B, 4, 4)
+  int64_t size() const { return frames.size(0); }
+  // A copy on `device` (non-blocking where the backend allows).
+  Batch To(const torch::Device& device) const;
+};
+
+class MonoDataset {
+ public:
+  MonoDataset(SampleList samples, DatasetOptions options);
+
+  size_t size() const { return samples_.samples.size(); }
+  const SampleList& samples() const { return samples_; }
+  const DatasetOptions& options() const { return options_; }
+
+  // Errors of ReadImage naming the file (NOT_FOUND, INVALID_ARGUMENT for undecodable).
+  StatusOr<Sample> Get(size_t index, int64_t epoch) const;
+
+ private:
+  SampleList samples_;
+  DatasetOptions options_;
+};
+
+// Stacks samples; INVALID_ARGUMENT when empty.
+StatusOr<Batch> Collate(const std::vector<Sample>& samples);
+
+}  // namespace scat::train

@@ -1,0 +1,127 @@
+#include "trainer/data/samples.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/io/file.h"
+#include "core/io/image.h"
+#include "core/kitti/calib.h"
+#include "core/kitti/layout.h"
+
+namespace scat::train {
+namespace fs = std::filesystem;
+
+std::vector<int> DefaultFrameIds() { return {0, -1, 1}; }
+
+namespace {
+
+Status CheckFrameIds(const std::vector<int>& ids) {
+  if (ids.empty() || ids[0] != 0) return InvalidArgumentError("frame ids must start with 0 (the target frame)");
+  return Status::Ok();
+}
+
+bool Exists(const std::string& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+}  // namespace
+
+StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kitti::SplitEntry>& entries,
+                                  const std::vector<int>& frame_ids) {
+  RETURN_IF_ERROR(CheckFrameIds(frame_ids));
+  std::map<std::pair<std::string, int>, NormalizedIntrinsics> intrinsics;  // (date, camera)
+  SampleList out;
+  for (const auto& e : entries) {
+    const std::string date = kitti::DateOfFolder(e.folder);
+    const int camera = kitti::CameraOfSide(e.side);
+    auto key = std::make_pair(date, camera);
+    auto it = intrinsics.find(key);
+    if (it == intrinsics.end()) {
+      ASSIGN_OR_RETURN(auto calib, kitti::ReadCamToCam(kitti::CamToCamPath(root, date)));
+      auto cam = calib.cameras.find(camera);
+      if (cam == calib.cameras.end()) {
+        return NotFoundError("camera " + std::to_string(camera) + " is not in " + kitti::CamToCamPath(root, date));
+      }
+      ASSIGN_OR_RETURN(auto n, kitti::NormalizedIntrinsicsOf(cam->second));
+      it = intrinsics.emplace(key, n).first;
+    }
+    SampleRef s;
+    s.intrinsics = it->second;
+    s.label = e.folder + " " + std::to_string(e.frame) + " " + e.side;
+    bool complete = true;
+    for (int id : frame_ids) {
+      std::string path = kitti::ImagePath(root, e.folder, e.frame + id, e.side);
+      if (!Exists(path)) {
+        if (id == 0) return NotFoundError("target frame of '" + s.label + "' not found: " + path);
+        complete = false;
+        break;
+      }
+      s.frames.push_back(std::move(path));
+    }
+    if (complete) {
+      out.samples.push_back(std::move(s));
+    } else {
+      ++out.skipped_missing_neighbours;
+    }
+  }
+  return out;
+}
+
+StatusOr<NormalizedIntrinsics> ReadVideoIntrinsics(const std::string& path) {
+  ASSIGN_OR_RETURN(auto text, ReadFile(path));
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream in(line);
+    double fx, fy, cx, cy, w, h;
+    std::string extra;
+    if (!(in >> fx >> fy >> cx >> cy >> w >> h) || (in >> extra) || fx <= 0 || fy <= 0 || w <= 0 || h <= 0) {
+      return InvalidArgumentError(path + ": expected one line 'fx fy cx cy width height' (pixels), got '" + line + "'");
+    }
+    return NormalizedIntrinsics{fx / w, fy / h, cx / w, cy / h};
+  }
+  return InvalidArgumentError(path + ": no 'fx fy cx cy width height' line");
+}
+
+StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::string& intrinsics_path,
+                                        const std::vector<int>& frame_ids) {
+  RETURN_IF_ERROR(CheckFrameIds(frame_ids));
+  ASSIGN_OR_RETURN(auto intrinsics, ReadVideoIntrinsics(intrinsics_path));
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (entry.is_regular_file() && HasImageExtension(entry.path().string())) files.push_back(entry.path().string());
+  }
+  if (ec) return NotFoundError("cannot read video folder " + folder + ": " + ec.message());
+  if (files.empty()) return NotFoundError("no PNG/JPEG frames in " + folder);
+  std::sort(files.begin(), files.end());
+  SampleList out;
+  const int n = static_cast<int>(files.size());
+  for (int i = 0; i < n; ++i) {
+    SampleRef s;
+    s.intrinsics = intrinsics;
+    s.label = fs::path(files[i]).filename().string();
+    bool complete = true;
+    for (int id : frame_ids) {
+      if (i + id < 0 || i + id >= n) {
+        complete = false;
+        break;
+      }
+      s.frames.push_back(files[i + id]);
+    }
+    if (complete) {
+      out.samples.push_back(std::move(s));
+    } else {
+      ++out.skipped_missing_neighbours;
+    }
+  }
+  return out;
+}
+
+}  // namespace scat::train

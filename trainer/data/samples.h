@@ -1,0 +1,57 @@
+// Where training samples come from: lists of frame files with their camera intrinsics.
+//
+// A sample is a target frame plus its neighbours at fixed offsets (Monodepth2's frame ids,
+// default [0, −1, +1]). Two sources:
+//  - KITTI raw layout (real KITTI, TinyCity): split-file entries `<date>/<drive> <frame> <l|r>`;
+//    intrinsics from P_rect_02 / P_rect_03 of `<date>/calib_cam_to_cam.txt`, normalised by
+//    S_rect (so they scale to any training size).
+//  - A user's own camera: a folder of video frames (sorted by file name) and an intrinsics
+//    file (see ReadVideoIntrinsics).
+// Samples whose neighbours are missing are left out and counted.
+//
+// Thread-safety: pure functions (they read the file system).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/geometry/intrinsics.h"
+#include "core/kitti/split.h"
+#include "core/util/status.h"
+
+namespace scat::train {
+
+struct SampleRef {
+  // Image files in frame-id order: [0] is the target, then one per non-zero offset.
+  std::vector<std::string> frames;
+  // Normalised intrinsics of the camera that took them.
+  NormalizedIntrinsics intrinsics;
+  // Where it came from, for logs and errors ("<folder> <frame> <side>" or the file name).
+  std::string label;
+};
+
+struct SampleList {
+  std::vector<SampleRef> samples;
+  // Entries dropped because a neighbour frame file does not exist.
+  int skipped_missing_neighbours = 0;
+};
+
+// Monodepth2 frame ids [0, −1, +1]; the first must be 0.
+std::vector<int> DefaultFrameIds();
+
+// INVALID_ARGUMENT when frame_ids is empty or does not start with 0, NOT_FOUND when a
+// calibration file or a target frame is missing (naming it).
+StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kitti::SplitEntry>& entries,
+                                  const std::vector<int>& frame_ids);
+
+// Intrinsics file of a video folder: one line `fx fy cx cy width height` in pixels of the
+// frames as stored (blank lines and lines starting with '#' ignored). INVALID_ARGUMENT
+// otherwise.
+StatusOr<NormalizedIntrinsics> ReadVideoIntrinsics(const std::string& path);
+
+// Every frame of `folder` (PNG/JPEG, sorted by name) whose neighbours exist. NOT_FOUND when
+// the folder has no images.
+StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::string& intrinsics_path,
+                                        const std::vector<int>& frame_ids);
+
+}  // namespace scat::train

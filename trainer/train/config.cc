@@ -1,0 +1,345 @@
+#include "trainer/train/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <variant>
+
+#include "core/io/file.h"
+
+namespace scat::train {
+namespace {
+
+using Value = std::variant<int*, int64_t*, double*, bool*, std::string*>;
+
+struct Binding {
+  std::string key;
+  std::string description;
+  std::function<Value(TrainConfig&)> field;
+};
+
+template <typename T>
+Binding Bind(std::string key, T TrainConfig::*member, std::string description) {
+  return {std::move(key), std::move(description), [member](TrainConfig& c) -> Value { return &(c.*member); }};
+}
+
+const std::vector<Binding>& Bindings() {
+  static const auto* table = new std::vector<Binding>{
+      Bind("data.root", &TrainConfig::data_root, "dataset root: KITTI raw layout (KITTI, TinyCity) or a folder of video frames"),
+      Bind("data.source", &TrainConfig::data_source, "kitti (split files) | video (a folder of frames + intrinsics file)"),
+      Bind("data.train_split", &TrainConfig::train_split, "training split file; empty = <root>/splits/train_files.txt"),
+      Bind("data.val_split", &TrainConfig::val_split, "validation split; empty = <root>/splits/val_files.txt when present, 'none' = no validation"),
+      Bind("data.val_gt", &TrainConfig::val_gt, "validation ground truth: annotated (uint16 PNG) | velodyne"),
+      Bind("data.val_max_images", &TrainConfig::val_max_images, "validate on at most this many images; 0 = all"),
+      Bind("data.video_intrinsics", &TrainConfig::video_intrinsics, "video source: file with 'fx fy cx cy width height'; empty = <root>/intrinsics.txt"),
+      Bind("data.frame_ids", &TrainConfig::frame_ids, "target and source frame offsets, target first"),
+      Bind("model.num_layers", &TrainConfig::num_layers, "ResNet depth of both encoders: 18 | 34 | 50"),
+      Bind("model.kappa", &TrainConfig::kappa, "skip-connection scale kappa of the depth decoder (1 = standard UNet)"),
+      Bind("model.kappa_form", &TrainConfig::kappa_form, "constant (kappa on every skip) | per_level (kappa^(level-1))"),
+      Bind("model.width", &TrainConfig::width, "training width in pixels (multiple of 32)"),
+      Bind("model.height", &TrainConfig::height, "training height in pixels (multiple of 32)"),
+      Bind("model.min_depth", &TrainConfig::min_depth, "disp_to_depth minimum depth"),
+      Bind("model.max_depth", &TrainConfig::max_depth, "disp_to_depth maximum depth"),
+      Bind("model.init_checkpoint", &TrainConfig::init_checkpoint, "start from the weights of this .ckpt (fine-tuning); empty = random init"),
+      Bind("train.mode", &TrainConfig::mode, "training mode: baseline"),
+      Bind("train.batch_size", &TrainConfig::batch_size, "samples per step"),
+      Bind("train.epochs", &TrainConfig::epochs, "passes over the training split"),
+      Bind("train.max_steps", &TrainConfig::max_steps, "stop after this many steps in total; 0 = all epochs"),
+      Bind("train.learning_rate", &TrainConfig::learning_rate, "Adam learning rate"),
+      Bind("train.scheduler_step_epochs", &TrainConfig::scheduler_step_epochs, "multiply the learning rate by scheduler_gamma every this many epochs"),
+      Bind("train.scheduler_gamma", &TrainConfig::scheduler_gamma, "learning-rate decay factor"),
+      Bind("train.seed", &TrainConfig::seed, "seed of initialisation, shuffling, augmentation and noise"),
+      Bind("train.threads", &TrainConfig::threads, "LibTorch intra-op threads; 0 = its default"),
+      Bind("train.device", &TrainConfig::device, "cpu | cuda | cuda:N"),
+      Bind("train.num_workers", &TrainConfig::num_workers, "data-loading threads"),
+      Bind("train.prefetch_batches", &TrainConfig::prefetch_batches, "batches prepared ahead of the training step"),
+      Bind("loss.num_scales", &TrainConfig::num_scales, "decoder scales in the loss (1-4)"),
+      Bind("loss.automask", &TrainConfig::automask, "auto-masking of static pixels (identity reprojection)"),
+      Bind("loss.smoothness_weight", &TrainConfig::smoothness_weight, "edge-aware smoothness weight (divided by 2^scale)"),
+      Bind("loss.identity_noise", &TrainConfig::identity_noise, "std of the tie-break noise on identity errors; 0 = none"),
+      Bind("augment.color_jitter_prob", &TrainConfig::color_jitter_prob, "probability of colour jitter (same on all frames)"),
+      Bind("augment.brightness", &TrainConfig::brightness, "brightness factor range 1 +- x"),
+      Bind("augment.contrast", &TrainConfig::contrast, "contrast factor range 1 +- x"),
+      Bind("augment.saturation", &TrainConfig::saturation, "saturation factor range 1 +- x"),
+      Bind("augment.hue", &TrainConfig::hue, "hue shift range +- x (turns)"),
+      Bind("augment.flip_prob", &TrainConfig::flip_prob, "probability of a horizontal flip"),
+      Bind("output.dir", &TrainConfig::output_dir, "run folder: last.ckpt, best.ckpt, log.jsonl, loss.png, config.yaml"),
+      Bind("output.checkpoint_every_steps", &TrainConfig::checkpoint_every_steps, "also write last.ckpt every this many steps; 0 = at epoch ends only"),
+      Bind("output.log_every_steps", &TrainConfig::log_every_steps, "steps between progress lines and log.jsonl entries"),
+      Bind("output.best_metric", &TrainConfig::best_metric, "validation metric that picks best.ckpt: abs_rel sq_rel rmse rmse_log (lower) or a1 a2 a3 (higher)"),
+      Bind("output.plot", &TrainConfig::plot, "draw loss.png at the end"),
+  };
+  return *table;
+}
+
+const Binding* Find(const std::string& key) {
+  for (const auto& b : Bindings()) {
+    if (b.key == key) return &b;
+  }
+  return nullptr;
+}
+
+OptionType TypeOf(const Value& v) {
+  switch (v.index()) {
+    case 0:
+    case 1:
+      return OptionType::kInt;
+    case 2:
+      return OptionType::kDouble;
+    case 3:
+      return OptionType::kBool;
+    default:
+      return OptionType::kString;
+  }
+}
+
+std::string FormatDouble(double d) {
+  std::ostringstream os;
+  os.precision(17);
+  os << d;
+  // Shortest text that reads back to the same value.
+  for (int p = 1; p <= 17; ++p) {
+    std::ostringstream t;
+    t.precision(p);
+    t << d;
+    if (std::strtod(t.str().c_str(), nullptr) == d) return t.str();
+  }
+  return os.str();
+}
+
+std::string Get(const Value& v) {
+  switch (v.index()) {
+    case 0:
+      return std::to_string(*std::get<int*>(v));
+    case 1:
+      return std::to_string(*std::get<int64_t*>(v));
+    case 2:
+      return FormatDouble(*std::get<double*>(v));
+    case 3:
+      return *std::get<bool*>(v) ? "true" : "false";
+    default:
+      return *std::get<std::string*>(v);
+  }
+}
+
+Status ParseInto(const Value& v, const std::string& key, const std::string& text) {
+  auto bad = [&](const char* what) {
+    return InvalidArgumentError("option '" + key + "': '" + text + "' is not " + what);
+  };
+  switch (v.index()) {
+    case 0:
+    case 1: {
+      errno = 0;
+      char* end = nullptr;
+      long long x = std::strtoll(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || errno != 0) return bad("an integer");
+      if (v.index() == 0) {
+        if (x < INT32_MIN || x > INT32_MAX) return bad("a 32-bit integer");
+        *std::get<int*>(v) = static_cast<int>(x);
+      } else {
+        *std::get<int64_t*>(v) = x;
+      }
+      return Status::Ok();
+    }
+    case 2: {
+      errno = 0;
+      char* end = nullptr;
+      double x = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || errno != 0) return bad("a number");
+      *std::get<double*>(v) = x;
+      return Status::Ok();
+    }
+    case 3:
+      if (text == "true" || text == "1" || text == "yes" || text == "on") {
+        *std::get<bool*>(v) = true;
+      } else if (text == "false" || text == "0" || text == "no" || text == "off") {
+        *std::get<bool*>(v) = false;
+      } else {
+        return bad("true or false");
+      }
+      return Status::Ok();
+    default:
+      *std::get<std::string*>(v) = text;
+      return Status::Ok();
+  }
+}
+
+Status LoadNode(TrainConfig* config, const YAML::Node& node, const std::string& prefix) {
+  if (!node.IsMap()) return InvalidArgumentError("configuration: '" + prefix + "' must be a map");
+  for (const auto& kv : node) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    if (kv.second.IsMap()) {
+      RETURN_IF_ERROR(LoadNode(config, kv.second, key));
+    } else if (kv.second.IsScalar()) {
+      RETURN_IF_ERROR(SetOption(config, key, kv.second.Scalar()));
+    } else if (kv.second.IsNull()) {
+      RETURN_IF_ERROR(SetOption(config, key, ""));
+    } else {
+      return InvalidArgumentError("configuration: '" + key + "' must be a single value");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+const std::vector<OptionInfo>& OptionTable() {
+  static const auto* table = [] {
+    auto* out = new std::vector<OptionInfo>;
+    TrainConfig defaults;
+    for (const auto& b : Bindings()) {
+      Value v = b.field(defaults);
+      out->push_back({b.key, TypeOf(v), b.description, Get(v)});
+    }
+    return out;
+  }();
+  return *table;
+}
+
+Status SetOption(TrainConfig* config, const std::string& key, const std::string& value) {
+  const Binding* b = Find(key);
+  if (b == nullptr) return InvalidArgumentError("unknown option '" + key + "' (scat-train --help lists them)");
+  return ParseInto(b->field(*config), key, value);
+}
+
+Status ApplyOverride(TrainConfig* config, const std::string& assignment) {
+  auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    return InvalidArgumentError("override '" + assignment + "' is not key=value");
+  }
+  return SetOption(config, assignment.substr(0, eq), assignment.substr(eq + 1));
+}
+
+Status LoadConfigYaml(TrainConfig* config, const std::string& yaml_text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return InvalidArgumentError(std::string("configuration is not valid YAML: ") + e.what());
+  }
+  if (root.IsNull()) return Status::Ok();
+  return LoadNode(config, root, "");
+}
+
+Status LoadConfigFile(TrainConfig* config, const std::string& path) {
+  ASSIGN_OR_RETURN(auto text, ReadFile(path));
+  Status s = LoadConfigYaml(config, text);
+  if (!s.ok()) return Status(s.code(), path + ": " + s.message());
+  return Status::Ok();
+}
+
+Status ValidateConfig(const TrainConfig& c) {
+  auto bad = [](const std::string& m) { return InvalidArgumentError(m); };
+  if (c.width < 64 || c.width % 32 != 0 || c.height < 64 || c.height % 32 != 0) {
+    return bad("model.width and model.height must be multiples of 32, at least 64 (got " + std::to_string(c.width) + "x" +
+               std::to_string(c.height) + ")");
+  }
+  if (c.num_layers != 18 && c.num_layers != 34 && c.num_layers != 50) return bad("model.num_layers must be 18, 34 or 50");
+  if (c.kappa_form != "constant" && c.kappa_form != "per_level") return bad("model.kappa_form must be constant or per_level");
+  if (!(c.kappa > 0)) return bad("model.kappa must be positive");
+  if (c.data_source != "kitti" && c.data_source != "video") return bad("data.source must be kitti or video");
+  if (c.val_gt != "annotated" && c.val_gt != "velodyne") return bad("data.val_gt must be annotated or velodyne");
+  if (c.mode != "baseline") return bad("train.mode '" + c.mode + "' is not available (baseline)");
+  if (c.batch_size < 1 || c.epochs < 1 || c.num_workers < 1 || c.prefetch_batches < 1) {
+    return bad("train.batch_size, train.epochs, train.num_workers and train.prefetch_batches must be at least 1");
+  }
+  if (c.max_steps < 0 || c.checkpoint_every_steps < 0 || c.log_every_steps < 1 || c.threads < 0) {
+    return bad("train.max_steps, output.checkpoint_every_steps, train.threads must be >= 0 and output.log_every_steps >= 1");
+  }
+  if (c.num_scales < 1 || c.num_scales > 4) return bad("loss.num_scales must be 1 to 4");
+  if (!(c.learning_rate > 0) || c.scheduler_step_epochs < 1) return bad("train.learning_rate must be > 0 and scheduler_step_epochs >= 1");
+  if (!(c.min_depth > 0) || !(c.max_depth > c.min_depth)) return bad("need 0 < model.min_depth < model.max_depth");
+  static const std::set<std::string> metrics = {"abs_rel", "sq_rel", "rmse", "rmse_log", "a1", "a2", "a3"};
+  if (!metrics.count(c.best_metric)) return bad("output.best_metric '" + c.best_metric + "' is not a depth metric");
+  RETURN_IF_ERROR(ParseFrameIds(c.frame_ids).status());
+  return Status::Ok();
+}
+
+nlohmann::json ConfigToJson(const TrainConfig& config) {
+  TrainConfig copy = config;
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& b : Bindings()) {
+    Value v = b.field(copy);
+    switch (v.index()) {
+      case 0:
+        j[b.key] = *std::get<int*>(v);
+        break;
+      case 1:
+        j[b.key] = *std::get<int64_t*>(v);
+        break;
+      case 2:
+        j[b.key] = *std::get<double*>(v);
+        break;
+      case 3:
+        j[b.key] = *std::get<bool*>(v);
+        break;
+      default:
+        j[b.key] = *std::get<std::string*>(v);
+    }
+  }
+  return j;
+}
+
+StatusOr<TrainConfig> ConfigFromJson(const nlohmann::json& j) {
+  if (!j.is_object()) return InvalidArgumentError("configuration JSON must be an object");
+  TrainConfig c;
+  for (const auto& [key, value] : j.items()) {
+    std::string text;
+    if (value.is_string()) {
+      text = value.get<std::string>();
+    } else if (value.is_boolean()) {
+      text = value.get<bool>() ? "true" : "false";
+    } else if (value.is_number_float()) {
+      text = FormatDouble(value.get<double>());
+    } else if (value.is_number()) {
+      text = std::to_string(value.get<int64_t>());
+    } else {
+      return InvalidArgumentError("configuration JSON: '" + key + "' must be a single value");
+    }
+    RETURN_IF_ERROR(SetOption(&c, key, text));
+  }
+  return c;
+}
+
+std::string ConfigToYaml(const TrainConfig& config) {
+  TrainConfig copy = config;
+  std::ostringstream os;
+  std::string section;
+  for (const auto& b : Bindings()) {
+    auto dot = b.key.find('.');
+    std::string s = b.key.substr(0, dot), name = b.key.substr(dot + 1);
+    if (s != section) {
+      os << s << ":\n";
+      section = s;
+    }
+    Value v = b.field(copy);
+    std::string text = Get(v);
+    if (v.index() == 4) text = YAML::Dump(YAML::Node(text));
+    if (text.empty()) text = "\"\"";
+    os << "  " << name << ": " << text << "  # " << b.description << "\n";
+  }
+  return os.str();
+}
+
+StatusOr<std::vector<int>> ParseFrameIds(const std::string& text) {
+  std::vector<int> ids;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    long v = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0') return InvalidArgumentError("data.frame_ids: '" + item + "' is not an integer");
+    ids.push_back(static_cast<int>(v));
+  }
+  if (ids.size() < 2 || ids[0] != 0) {
+    return InvalidArgumentError("data.frame_ids must start with 0 and name at least one source frame (got '" + text + "')");
+  }
+  return ids;
+}
+
+}  // namespace scat::train

@@ -1,0 +1,113 @@
+// TrainConfig: every option of scat-train, with its default and a description.
+//
+// Options have dotted keys (`train.batch_size`). A YAML file gives them as nested maps
+// (`train: {batch_size: 4}`) or dotted keys; `--set key=value` overrides win over the file.
+// OptionTable() lists every key with its type, default and description (what `--help` and
+// docs/training.md show). The effective configuration is stored in each checkpoint's
+// metadata (hyperparameters), so a run can be resumed and described from its checkpoint.
+//
+// Thread-safety: values; the option table is immutable after its first use.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/util/status.h"
+
+namespace scat::train {
+
+struct TrainConfig {
+  // data.*
+  std::string data_root;            // dataset root (KITTI raw layout, or the video folder)
+  std::string data_source = "kitti";  // kitti | video
+  std::string train_split;          // default: <root>/splits/train_files.txt
+  std::string val_split;            // default: <root>/splits/val_files.txt when it exists
+  std::string val_gt = "annotated";  // annotated | velodyne
+  int val_max_images = 0;            // 0 = all
+  std::string video_intrinsics;     // video source: intrinsics file (default <root>/intrinsics.txt)
+  std::string frame_ids = "0,-1,1";
+
+  // model.*
+  int num_layers = 18;
+  double kappa = 1.0;
+  std::string kappa_form = "constant";  // constant | per_level
+  int width = 640;
+  int height = 192;
+  double min_depth = 0.1;
+  double max_depth = 100.0;
+  std::string init_checkpoint;  // start from these weights (fine-tuning); empty = random init
+
+  // train.*
+  std::string mode = "baseline";
+  int batch_size = 12;
+  int epochs = 20;
+  int64_t max_steps = 0;  // stop after this many steps in total; 0 = run all epochs
+  double learning_rate = 1e-4;
+  int scheduler_step_epochs = 15;
+  double scheduler_gamma = 0.1;
+  int64_t seed = 0;
+  int threads = 0;  // intra-op threads; 0 = LibTorch's default
+  std::string device = "cpu";
+  int num_workers = 2;
+  int prefetch_batches = 4;
+
+  // loss.*
+  int num_scales = 4;
+  bool automask = true;
+  double smoothness_weight = 1e-3;
+  double identity_noise = 1e-5;
+
+  // augment.*
+  double color_jitter_prob = 0.5;
+  double brightness = 0.2;
+  double contrast = 0.2;
+  double saturation = 0.2;
+  double hue = 0.1;
+  double flip_prob = 0.5;
+
+  // output.*
+  std::string output_dir = "runs/train";
+  int64_t checkpoint_every_steps = 0;  // 0 = at epoch ends only
+  int log_every_steps = 10;
+  std::string best_metric = "abs_rel";  // abs_rel sq_rel rmse rmse_log (lower) | a1 a2 a3 (higher)
+  bool plot = true;
+};
+
+enum class OptionType { kInt, kDouble, kBool, kString };
+
+struct OptionInfo {
+  std::string key;
+  OptionType type;
+  std::string description;
+  std::string default_value;  // as text
+};
+
+// Every option, in documentation order.
+const std::vector<OptionInfo>& OptionTable();
+
+// Sets one option from text. INVALID_ARGUMENT for an unknown key (naming it) or a value that
+// does not parse as the option's type.
+Status SetOption(TrainConfig* config, const std::string& key, const std::string& value);
+// "key=value" form of SetOption.
+Status ApplyOverride(TrainConfig* config, const std::string& assignment);
+// Reads a YAML file into `config` (keys it does not mention keep their values).
+// NOT_FOUND / INVALID_ARGUMENT naming the file and key.
+Status LoadConfigFile(TrainConfig* config, const std::string& path);
+Status LoadConfigYaml(TrainConfig* config, const std::string& yaml_text);
+
+// Checks combinations (sizes multiples of 32, positive counts, known enum values).
+Status ValidateConfig(const TrainConfig& config);
+
+// Flat {key: value} JSON of every option, and back (unknown keys rejected).
+nlohmann::json ConfigToJson(const TrainConfig& config);
+StatusOr<TrainConfig> ConfigFromJson(const nlohmann::json& j);
+// A YAML document of every option, with its description as a comment.
+std::string ConfigToYaml(const TrainConfig& config);
+
+// The parsed frame ids ("0,-1,1" → {0, −1, 1}).
+StatusOr<std::vector<int>> ParseFrameIds(const std::string& text);
+
+}  // namespace scat::train

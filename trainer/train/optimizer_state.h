@@ -1,0 +1,28 @@
+// Adam optimiser state ↔ named tensors, so that checkpoints carry it and a resumed run takes
+// exactly the steps an uninterrupted one would.
+//
+// Names: `<prefix>.<group>.<index>.{exp_avg,exp_avg_sq,max_exp_avg_sq,step}` in parameter
+// order, plus `<prefix>.<group>.lr` (float64 scalar).
+//
+// Thread-safety: not synchronised; call between steps.
+#pragma once
+
+#include <torch/optim/adam.h>
+
+#include <string>
+
+#include "core/checkpoint/named_tensors.h"
+#include "core/util/status.h"
+
+namespace scat::train {
+
+void CollectAdamState(const torch::optim::Adam& adam, const std::string& prefix, NamedTensors* out);
+
+// FAILED_PRECONDITION when a tensor is missing or its shape does not fit the parameter.
+// Parameters without saved moments (an optimiser that had not stepped) are left fresh.
+Status LoadAdamState(torch::optim::Adam* adam, const std::string& prefix, const NamedTensors& in);
+
+// Sets the learning rate of every parameter group.
+void SetLearningRate(torch::optim::Optimizer* optimizer, double lr);
+
+}  // namespace scat::train

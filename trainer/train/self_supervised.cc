@@ -1,0 +1,33 @@
+#include "trainer/train/self_supervised.h"
+
+#include <torch/torch.h>
+
+#include "core/geometry/pose.h"
+
+namespace scat::train {
+
+SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
+                                           const Batch& batch, const std::vector<int>& frame_ids,
+                                           const loss::MonodepthLossOptions& options) {
+  SelfSupervisedOutput out;
+  auto target_in = inputs.select(1, 0);
+  out.disparities = depth->forward(target_in);
+  loss::LossInputs in;
+  in.target = batch.frames.select(1, 0);
+  in.target_pyramid = batch.target_pyramid;
+  in.K = batch.K;
+  in.inv_K = batch.inv_K;
+  for (size_t i = 1; i < frame_ids.size(); ++i) {
+    auto source_in = inputs.select(1, static_cast<int64_t>(i));
+    const bool earlier = frame_ids[i] < 0;
+    auto p = earlier ? pose->forward(source_in, target_in) : pose->forward(target_in, source_in);
+    out.transforms.push_back(TransformFromParameters(p.axisangle, p.translation, /*invert=*/earlier));
+    in.sources.push_back(batch.frames.select(1, static_cast<int64_t>(i)));
+  }
+  in.transforms = out.transforms;
+  in.disparities = out.disparities;
+  out.loss = loss::MonodepthLoss(in, options);
+  return out;
+}
+
+}  // namespace scat::train

@@ -1,0 +1,34 @@
+// The self-supervised forward pass every training mode shares:
+//
+//   disparities = DepthNet(inputs[:, 0]);  for each source i (frame id o):
+//   pose from [inputs_o, inputs_0] when o < 0 (inverted transform) else [inputs_0, inputs_o];
+//   loss = MonodepthLoss(clean target, clean sources, those disparities and transforms).
+//
+// `inputs` are what the networks see (jittered, or adversarially perturbed in SCAT); the
+// loss always compares the batch's clean frames (REFERENCE §1, "targets stay clean").
+//
+// Thread-safety: as the networks (one training thread).
+#pragma once
+
+#include <torch/types.h>
+
+#include <vector>
+
+#include "core/loss/monodepth_loss.h"
+#include "core/model/depth_net.h"
+#include "trainer/data/dataset.h"
+
+namespace scat::train {
+
+struct SelfSupervisedOutput {
+  loss::LossOutput loss;
+  std::vector<torch::Tensor> disparities;
+  std::vector<torch::Tensor> transforms;  // per source, (B, 4, 4)
+};
+
+// inputs: (B, F, 3, H, W) on the networks' device; frame_ids[0] == 0.
+SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
+                                           const Batch& batch, const std::vector<int>& frame_ids,
+                                           const loss::MonodepthLossOptions& options);
+
+}  // namespace scat::train
