@@ -1,0 +1,1 @@
+# Clients: placeholder until the client library lands.

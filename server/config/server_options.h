@@ -1,0 +1,79 @@
+// ServerOptions: every setting of scat-serve, with its default, and its YAML form.
+//
+// Precedence: these defaults < the YAML file (--config) < command-line flags. YAML layout
+// (every key optional; an unknown key is an error, so a typo never goes unnoticed):
+//
+//   model:    { path: M.ckpt, dir: models/, device: cpu, fast_path: true, warmup_runs: 2,
+//               input_width: 0, input_height: 0 }
+//   server:   { host: 0.0.0.0, port: 50051, max_message_bytes: 67108864,
+//               max_pixels: 16777216, max_concurrent_streams: 100, stream_window: 4,
+//               drain_grace_seconds: 30, drain_delay_seconds: 0, torch_threads: 0 }
+//   batching: { max_batch_size: 8, max_queue_delay_us: 0, max_queue_size: 64,
+//               max_background_queue_size: 256, inference_threads: 1 }
+//   metrics:  { host: 0.0.0.0, port: 9090 }
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/estimator/depth_estimator.h"
+#include "core/util/status.h"
+#include "server/engine/batcher.h"
+
+namespace scat::serve {
+
+struct ServerOptions {
+  // --- model
+  // Checkpoint served at start (required). Default: empty.
+  std::string model_path;
+  // Directory ReloadModel may load from; empty = the directory of model_path. Default: empty.
+  std::string model_dir;
+  // Forward passes before ready. Default: 2.
+  int warmup_runs = 2;
+  // Device, fast path and network size. Default: cpu, fast path on, the checkpoint's size.
+  DepthEstimatorOptions estimator;
+
+  // --- server
+  // Address the gRPC server binds. Default: "0.0.0.0".
+  std::string host = "0.0.0.0";
+  // gRPC port; 0 picks a free one (see DepthServer::port()). Default: 50051.
+  int port = 50051;
+  // Largest request and response message, bytes (gRPC's own default is 4 MiB, too small for
+  // depth maps). Default: 64 MiB.
+  int64_t max_message_bytes = 64LL * 1024 * 1024;
+  // Largest frame, width x height; larger ones get OUT_OF_RANGE. Default: 16 Mpixel.
+  int64_t max_pixels = 16LL * 1024 * 1024;
+  // HTTP/2 streams per connection. Default: 100.
+  int max_concurrent_streams = 100;
+  // Frames of one EstimateStream in flight at once; the stream reads no further request
+  // until the oldest is answered (flow control). Default: 4.
+  int stream_window = 4;
+  // SIGTERM: time granted to in-flight calls before they are cancelled, seconds. Default: 30.
+  double drain_grace_seconds = 30;
+  // SIGTERM: time between readiness going off and refusing new calls, for load balancers
+  // to notice, seconds. Default: 0.
+  double drain_delay_seconds = 0;
+  // LibTorch intra-op threads; 0 keeps LibTorch's default. Default: 0.
+  int torch_threads = 0;
+
+  // --- batching
+  BatcherOptions batching;
+
+  // --- metrics
+  // Address of the Prometheus endpoint. Default: "0.0.0.0".
+  std::string metrics_host = "0.0.0.0";
+  // Port of http://host:port/metrics; 0 picks a free one, -1 turns metrics HTTP off.
+  // Default: 9090.
+  int metrics_port = 9090;
+
+  // INVALID_ARGUMENT naming the first bad field.
+  Status Validate() const;
+};
+
+// Applies the YAML file at `path` over `options`. NOT_FOUND for a missing file,
+// INVALID_ARGUMENT for bad YAML, an unknown key or an ill-typed value.
+Status ApplyYamlFile(const std::string& path, ServerOptions* options);
+// The same from YAML text (tests).
+Status ApplyYamlText(const std::string& text, ServerOptions* options);
+
+}  // namespace scat::serve

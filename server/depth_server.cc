@@ -1,0 +1,105 @@
+#include "server/depth_server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include <chrono>
+
+namespace scat::serve {
+
+StatusOr<std::unique_ptr<DepthServer>> DepthServer::Create(const ServerOptions& options, EstimatorLoader loader) {
+  RETURN_IF_ERROR(options.Validate());
+  if (options.torch_threads > 0) torch::set_num_threads(options.torch_threads);
+  std::unique_ptr<DepthServer> s(new DepthServer(options));
+  s->metrics_ = std::make_unique<MetricsReporter>();
+  s->metrics_->SetReady(false);
+  if (options.metrics_port >= 0) {
+    const std::string addr = options.metrics_host + ":" + std::to_string(options.metrics_port);
+    try {
+      s->exposer_ = std::make_unique<prometheus::Exposer>(addr);
+    } catch (const std::exception& e) {
+      return UnavailableError("cannot serve metrics on " + addr + ": " + e.what());
+    }
+    s->exposer_->RegisterCollectable(s->metrics_->registry());
+    auto ports = s->exposer_->GetListeningPorts();
+    s->metrics_port_ = ports.empty() ? options.metrics_port : ports.front();
+  }
+  ModelManagerOptions mo;
+  mo.model_dir = options.model_dir;
+  mo.warmup_runs = options.warmup_runs;
+  mo.estimator = options.estimator;
+  s->models_ = std::make_unique<ModelManager>(mo, std::move(loader), s->metrics_.get());
+  ASSIGN_OR_RETURN(s->batcher_, Batcher::Create(options.batching, s->metrics_.get()));
+  s->engine_ = std::make_unique<DepthEngine>(s->models_.get(), s->batcher_.get());
+  s->service_ = std::make_unique<DepthServiceImpl>(options, s->engine_.get(), s->models_.get(), s->metrics_.get());
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  const std::string addr = options.host + ":" + std::to_string(options.port);
+  builder.AddListeningPort(addr, grpc::InsecureServerCredentials(), &s->port_);
+  builder.RegisterService(s->service_.get());
+  builder.SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes));
+  builder.SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes));
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options.max_concurrent_streams);
+  s->server_ = builder.BuildAndStart();
+  if (!s->server_ || s->port_ == 0) return UnavailableError("cannot serve gRPC on " + addr);
+  s->SetReady(false);
+  spdlog::info("scat-serve listening on {}:{} (metrics {})", options.host, s->port_,
+               s->metrics_port_ >= 0 ? "http://" + options.metrics_host + ":" + std::to_string(s->metrics_port_) +
+                                           "/metrics"
+                                     : std::string("off"));
+  return s;
+}
+
+DepthServer::~DepthServer() { Shutdown(); }
+
+void DepthServer::SetReady(bool ready) {
+  auto* health = server_->GetHealthCheckService();
+  if (health) {
+    health->SetServingStatus("", true);
+    health->SetServingStatus(kReadinessService, ready);
+  }
+  service_->SetReady(ready);
+  metrics_->SetReady(ready);
+}
+
+Status DepthServer::LoadInitialModel() {
+  auto r = models_->Load(options_.model_path);
+  if (!r.ok()) return r.status();
+  SetReady(true);
+  spdlog::info("ready: serving {} version {}", r->current.model_id, r->current.version);
+  return Status::Ok();
+}
+
+void DepthServer::BeginDrain() {
+  service_->SetDraining();
+  SetReady(false);
+  spdlog::info("draining: readiness off");
+}
+
+void DepthServer::Shutdown() {
+  std::lock_guard<std::mutex> lock(shutdown_mu_);
+  if (shut_down_) return;
+  shut_down_ = true;
+  if (!server_) {  // Create() failed half-way
+    if (batcher_) batcher_->Stop();
+    return;
+  }
+  service_->SetDraining();
+  SetReady(false);
+  const auto grace = std::chrono::milliseconds(static_cast<int64_t>(1000 * options_.drain_grace_seconds));
+  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  batcher_->Stop();
+  spdlog::info("server stopped");
+}
+
+void DepthServer::Wait() {
+  if (server_) server_->Wait();
+}
+
+}  // namespace scat::serve

@@ -1,0 +1,109 @@
+// Batcher: the dynamic batcher between request handlers and the network.
+//
+// Handlers preprocess their frame (DepthEstimator::Preprocess, in the handler's thread) and
+// Submit() a BatchJob; inference threads take up to max_batch_size jobs of the same model,
+// waiting at most max_queue_delay_us after the oldest one arrived for the batch to fill, run
+// one DepthModel::Predict over the concatenated inputs, and fulfil each job's promise with
+// its own disparity. Live jobs go first; background jobs (stress tests, probes) fill what
+// is left of a batch and run only when no live job waits.
+//
+// Admission and expiry:
+//  - a full queue rejects at once: RESOURCE_EXHAUSTED (Submit's return value);
+//  - when a job is dequeued, an expired deadline completes it with DEADLINE_EXCEEDED and a
+//    cancelled call with CANCELLED, without running it;
+//  - after Stop(), Submit answers UNAVAILABLE and jobs still queued are completed with
+//    UNAVAILABLE.
+//
+// Thread-safety: Submit() and Stop() may be called from any thread. Ownership: jobs are
+// shared between the submitter (who waits on `result`) and the batcher.
+#pragma once
+
+#include <torch/types.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "core/util/status.h"
+#include "server/engine/loaded_model.h"
+
+namespace scat::serve {
+
+class MetricsReporter;
+
+struct BatcherOptions {
+  // Most frames per forward pass. Default: 8.
+  int max_batch_size = 8;
+  // How long the oldest queued frame may wait for a batch to fill, in µs; 0 runs whatever is
+  // queued at once (Triton's default). Default: 0.
+  int64_t max_queue_delay_us = 0;
+  // Most live frames waiting; one more is refused with RESOURCE_EXHAUSTED. Default: 64.
+  int max_queue_size = 64;
+  // Most background (stress test, probe) frames waiting. Default: 256.
+  int max_background_queue_size = 256;
+  // Threads running forward passes (each runs one batch at a time). Default: 1.
+  int inference_threads = 1;
+};
+
+enum class Priority { kLive, kBackground };
+
+struct BatchOutput {
+  torch::Tensor disparity;  // (1, H, W) sigmoid disparity at the network size, CPU
+  double queue_seconds = 0;
+  double inference_seconds = 0;
+  int batch_size = 0;
+};
+
+struct BatchJob {
+  using Clock = std::chrono::steady_clock;
+  std::shared_ptr<const LoadedModel> model;  // the model `input` was preprocessed for
+  torch::Tensor input;                       // (1, 3, H, W) float32 RGB [0, 1]
+  Priority priority = Priority::kLive;
+  Clock::time_point deadline = Clock::time_point::max();  // max = none
+  std::function<bool()> is_cancelled;                     // may be empty
+  std::promise<StatusOr<BatchOutput>> result;
+  Clock::time_point enqueued{};  // set by Submit
+};
+
+class Batcher {
+ public:
+  // INVALID_ARGUMENT for non-positive sizes or thread counts. `metrics` may be null; it must
+  // outlive the batcher.
+  static StatusOr<std::unique_ptr<Batcher>> Create(const BatcherOptions& options, MetricsReporter* metrics);
+  ~Batcher();  // Stop()s
+
+  // Queues a job. RESOURCE_EXHAUSTED when its queue is full, UNAVAILABLE after Stop(),
+  // INVALID_ARGUMENT without a model or input. On error the job's promise is untouched.
+  Status Submit(std::shared_ptr<BatchJob> job);
+
+  // Completes queued jobs with UNAVAILABLE, lets running batches finish, joins the threads.
+  void Stop();
+
+  int queue_depth(Priority p) const;
+  const BatcherOptions& options() const { return options_; }
+
+ private:
+  Batcher(BatcherOptions options, MetricsReporter* metrics);
+  void Loop();
+  // Takes the next batch (REQUIRES: mu_ held, a queue non-empty). Expired and cancelled
+  // jobs are completed and left out.
+  std::vector<std::shared_ptr<BatchJob>> TakeBatch(std::unique_lock<std::mutex>& lock);
+  void Run(std::vector<std::shared_ptr<BatchJob>> batch);
+  void PublishDepths();  // REQUIRES: mu_ held
+
+  const BatcherOptions options_;
+  MetricsReporter* const metrics_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<std::shared_ptr<BatchJob>> live_, background_;  // guarded by mu_
+  bool stopped_ = false;                                      // guarded by mu_
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace scat::serve

@@ -1,0 +1,70 @@
+#include "server/engine/depth_engine.h"
+
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "core/model/disp_to_depth.h"
+
+namespace scat::serve {
+
+DepthResult DisparityToDepthResult(const CheckpointMetadata& metadata, const torch::Tensor& disparity, int width,
+                                   int height) {
+  namespace F = torch::nn::functional;
+  c10::InferenceMode guard;
+  const Architecture& a = metadata.architecture;
+  auto up = F::interpolate(disparity.unsqueeze(0), F::InterpolateFuncOptions()
+                                                       .size(std::vector<int64_t>{height, width})
+                                                       .mode(torch::kBilinear)
+                                                       .align_corners(false))
+                .squeeze(0)
+                .squeeze(0)
+                .to(torch::kCPU)
+                .contiguous();
+  auto depth = (DispToDepth(up, a.min_depth, a.max_depth).depth * metadata.depth_scale).contiguous();
+  DepthResult r;
+  r.disparity = cv::Mat(height, width, CV_32FC1, up.data_ptr<float>()).clone();
+  r.depth = cv::Mat(height, width, CV_32FC1, depth.data_ptr<float>()).clone();
+  return r;
+}
+
+StatusOr<PendingFrame> DepthEngine::Submit(const FrameRequest& request) const {
+  auto model = models_->Current();
+  if (!model) return UnavailableError("no model is loaded yet; the server is not ready");
+  if (!(request.scale > 0 && request.scale <= 1))
+    return InvalidArgumentError("scale must be in (0, 1], got " + std::to_string(request.scale));
+  auto job = std::make_shared<BatchJob>();
+  {
+    ASSIGN_OR_RETURN(job->input, model->estimator->Preprocess({request.image}, request.order));
+  }
+  job->model = model;
+  job->priority = request.priority;
+  job->deadline = request.deadline;
+  job->is_cancelled = request.is_cancelled;
+  PendingFrame p;
+  p.out_width = std::max(1, static_cast<int>(std::lround(request.image.cols * request.scale)));
+  p.out_height = std::max(1, static_cast<int>(std::lround(request.image.rows * request.scale)));
+  p.future = job->result.get_future();
+  p.job = job;
+  RETURN_IF_ERROR(batcher_->Submit(std::move(job)));
+  return p;
+}
+
+StatusOr<FrameResult> DepthEngine::Finish(PendingFrame pending) const {
+  ASSIGN_OR_RETURN(BatchOutput out, pending.future.get());
+  FrameResult r;
+  r.model = pending.job->model;
+  r.depth = DisparityToDepthResult(r.model->estimator->metadata(), out.disparity, pending.out_width,
+                                   pending.out_height);
+  r.queue_seconds = out.queue_seconds;
+  r.inference_seconds = out.inference_seconds;
+  r.batch_size = out.batch_size;
+  return r;
+}
+
+StatusOr<FrameResult> DepthEngine::Run(const FrameRequest& request) const {
+  ASSIGN_OR_RETURN(PendingFrame p, Submit(request));
+  return Finish(std::move(p));
+}
+
+}  // namespace scat::serve

@@ -1,0 +1,74 @@
+// MetricsReporter: every Prometheus metric of the server, behind named calls.
+//
+// Handlers, the batcher and the model manager call RequestDone(), BatchRan() ... and never
+// touch the registry. The registry can be served over HTTP (MetricsExposer) and read back
+// in-process (Text(), for tests and the admin path). Names follow Prometheus conventions:
+// base units (_seconds), _total on counters; the full list is in docs/server.md.
+//
+// Thread-safety: every method may be called from any thread.
+#pragma once
+
+#include <prometheus/counter.h>
+#include <prometheus/family.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "core/util/status.h"
+#include "server/engine/loaded_model.h"
+
+namespace scat::serve {
+
+class MetricsReporter {
+ public:
+  MetricsReporter();
+
+  // One finished RPC: scat_requests_total{method,code} and, for every code,
+  // scat_request_duration_seconds{method}.
+  void RequestDone(const std::string& method, StatusCode code, double seconds);
+  // One frame's wait from enqueue to the start of its batch.
+  void QueueWait(double seconds);
+  // One forward pass over `batch_size` frames.
+  void BatchRan(int batch_size, double seconds);
+  // Frames waiting in the batcher, by priority ("live" or "background").
+  void SetQueueDepth(const std::string& priority, int depth);
+  // RPCs being handled now.
+  void InflightAdd(int delta);
+  // A model started serving (initial load or reload).
+  void ModelServing(const ModelIdentity& id, double load_seconds);
+  // A reload attempt: result "ok" or "refused".
+  void ReloadDone(bool ok);
+  // A finished StressTest, by status code.
+  void StressTestDone(StatusCode code);
+  // 1 when ready (loaded, warmed up, not draining).
+  void SetReady(bool ready);
+
+  std::shared_ptr<prometheus::Registry> registry() const { return registry_; }
+  // The Prometheus text exposition of every metric (what /metrics serves).
+  std::string Text() const;
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  prometheus::Family<prometheus::Counter>& requests_;
+  prometheus::Family<prometheus::Histogram>& request_seconds_;
+  prometheus::Histogram& queue_seconds_;
+  prometheus::Histogram& inference_seconds_;
+  prometheus::Histogram& batch_size_;
+  prometheus::Family<prometheus::Gauge>& queue_depth_;
+  prometheus::Gauge& inflight_;
+  prometheus::Family<prometheus::Gauge>& model_info_;
+  prometheus::Gauge& model_load_seconds_;
+  prometheus::Family<prometheus::Counter>& reloads_;
+  prometheus::Family<prometheus::Counter>& stress_tests_;
+  prometheus::Gauge& ready_;
+  std::mutex mu_;
+  std::map<std::string, prometheus::Histogram*> request_seconds_by_method_;  // guarded by mu_
+  prometheus::Gauge* model_info_current_ = nullptr;  // guarded by mu_
+};
+
+}  // namespace scat::serve

@@ -1,0 +1,10 @@
+#include "server/rpc/grpc_status.h"
+
+namespace scat::serve {
+
+grpc::Status ToGrpcStatus(const Status& s) {
+  if (s.ok()) return grpc::Status::OK;
+  return grpc::Status(static_cast<grpc::StatusCode>(static_cast<int>(s.code())), s.message());
+}
+
+}  // namespace scat::serve
