@@ -2,7 +2,7 @@
 # server and the clients link, and Python stubs for clients/python, both generated at build
 # time into the build tree (${CMAKE_BINARY_DIR}/proto_gen and ${CMAKE_BINARY_DIR}/python).
 
-set(SCAT_PROTO_FILES scatdepth/v1/depth_service.proto)
+set(SCAT_PROTO_FILES scatdepth/v1/depth_service.proto grpc/health/v1/health.proto)
 set(SCAT_PROTO_GEN ${CMAKE_BINARY_DIR}/proto_gen)
 set(SCAT_PYTHON_GEN ${CMAKE_BINARY_DIR}/python)
 file(MAKE_DIRECTORY ${SCAT_PROTO_GEN} ${SCAT_PYTHON_GEN})
@@ -31,7 +31,8 @@ foreach(proto ${SCAT_PROTO_FILES})
     COMMENT "protoc (C++) ${proto}"
     VERBATIM)
   list(APPEND cc_srcs ${SCAT_PROTO_GEN}/${stem}.pb.cc ${SCAT_PROTO_GEN}/${stem}.grpc.pb.cc)
-  if(SCAT_GRPC_PYTHON_PLUGIN)
+  # Python: the service only (a generated `grpc` package would shadow grpcio's own).
+  if(SCAT_GRPC_PYTHON_PLUGIN AND proto MATCHES "^scatdepth/")
     set(pyouts ${SCAT_PYTHON_GEN}/${stem}_pb2.py ${SCAT_PYTHON_GEN}/${stem}_pb2_grpc.py)
     add_custom_command(
       OUTPUT ${pyouts}

@@ -1,0 +1,163 @@
+// The dynamic batcher: batching, admission, expiry at dequeue, cancellation, priorities, stop.
+#include "server/engine/batcher.h"
+
+#include <gtest/gtest.h>
+
+#include "server/metrics/metrics_reporter.h"
+#include "tests/server/server_test_util.h"
+
+namespace scat::serve {
+namespace {
+
+using testing::FakeDepthModel;
+using testing::FakeLoadedModel;
+
+std::shared_ptr<BatchJob> Job(const std::shared_ptr<const LoadedModel>& m, Priority p = Priority::kLive) {
+  auto j = std::make_shared<BatchJob>();
+  j->model = m;
+  j->input = torch::zeros({1, 3, 64, 128});
+  j->priority = p;
+  return j;
+}
+
+struct Fixture {
+  explicit Fixture(BatcherOptions o = {}) {
+    model->Hold();
+    batcher = Batcher::Create(o, &metrics).value();
+  }
+  ~Fixture() {
+    model->Release();
+    batcher->Stop();
+  }
+  std::shared_ptr<FakeDepthModel> model = std::make_shared<FakeDepthModel>(0.25f);
+  std::shared_ptr<const LoadedModel> loaded = FakeLoadedModel(model);
+  MetricsReporter metrics;
+  std::unique_ptr<Batcher> batcher;
+};
+
+TEST(Batcher, QueuedFramesRunAsOneBatch) {
+  BatcherOptions o;
+  o.max_batch_size = 4;
+  Fixture f(o);
+  auto first = Job(f.loaded);
+  auto first_done = first->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(first).ok());
+  f.model->WaitEntered(1);  // the single inference thread is busy with `first`
+  std::vector<std::shared_ptr<BatchJob>> jobs;
+  std::vector<std::future<StatusOr<BatchOutput>>> done;
+  for (int i = 0; i < 6; ++i) {
+    jobs.push_back(Job(f.loaded));
+    done.push_back(jobs.back()->result.get_future());
+    ASSERT_TRUE(f.batcher->Submit(jobs.back()).ok());
+  }
+  EXPECT_EQ(f.batcher->queue_depth(Priority::kLive), 6);
+  f.model->Release();
+  ASSERT_TRUE(first_done.get().ok());
+  for (auto& d : done) {
+    auto r = d.get();
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(r->disparity.sizes(), (std::vector<int64_t>{1, 64, 128}));
+    EXPECT_FLOAT_EQ(r->disparity[0][10][10].item<float>(), 0.25f);
+  }
+  EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1, 4, 2}));
+}
+
+TEST(Batcher, FullQueueIsRefusedAtOnceWithResourceExhausted) {
+  BatcherOptions o;
+  o.max_batch_size = 1;
+  o.max_queue_size = 2;
+  Fixture f(o);
+  auto running = Job(f.loaded);
+  ASSERT_TRUE(f.batcher->Submit(running).ok());
+  f.model->WaitEntered(1);
+  ASSERT_TRUE(f.batcher->Submit(Job(f.loaded)).ok());
+  ASSERT_TRUE(f.batcher->Submit(Job(f.loaded)).ok());
+  Status s = f.batcher->Submit(Job(f.loaded));
+  EXPECT_EQ(s.code(), StatusCode::kResourceExhausted);
+  EXPECT_EQ(s.message(), "request queue is full (2 live frames waiting); retry with backoff or add capacity");
+  // Background frames have their own bound.
+  EXPECT_TRUE(f.batcher->Submit(Job(f.loaded, Priority::kBackground)).ok());
+}
+
+TEST(Batcher, ExpiredDeadlineIsAnsweredAtDequeueWithoutRunning) {
+  Fixture f;
+  auto running = Job(f.loaded);
+  ASSERT_TRUE(f.batcher->Submit(running).ok());
+  f.model->WaitEntered(1);
+  auto late = Job(f.loaded);
+  late->deadline = BatchJob::Clock::now();  // expired by the time it is dequeued
+  auto late_done = late->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(late).ok());
+  f.model->Release();
+  auto r = late_done.get();
+  EXPECT_EQ(r.status().code(), StatusCode::kDeadlineExceeded);
+  EXPECT_NE(r.status().message().find("ms in the queue, before inference"), std::string::npos) << r.status();
+  EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1}));  // the late frame never ran
+}
+
+TEST(Batcher, CancelledCallIsDropped) {
+  Fixture f;
+  auto running = Job(f.loaded);
+  ASSERT_TRUE(f.batcher->Submit(running).ok());
+  f.model->WaitEntered(1);
+  auto gone = Job(f.loaded);
+  gone->is_cancelled = [] { return true; };
+  auto gone_done = gone->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(gone).ok());
+  f.model->Release();
+  auto r = gone_done.get();
+  EXPECT_EQ(r.status().code(), StatusCode::kCancelled);
+  EXPECT_EQ(r.status().message(), "call cancelled by the client while queued");
+  EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1}));
+}
+
+TEST(Batcher, LiveFramesGoBeforeBackgroundFrames) {
+  BatcherOptions o;
+  o.max_batch_size = 1;
+  Fixture f(o);
+  auto running = Job(f.loaded);
+  ASSERT_TRUE(f.batcher->Submit(running).ok());
+  f.model->WaitEntered(1);
+  auto bg = Job(f.loaded, Priority::kBackground);
+  bg->input.fill_(2);
+  auto live = Job(f.loaded, Priority::kLive);
+  live->input.fill_(1);
+  auto bg_done = bg->result.get_future();
+  auto live_done = live->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(bg).ok());  // queued first ...
+  ASSERT_TRUE(f.batcher->Submit(live).ok());
+  f.model->Release();
+  EXPECT_TRUE(live_done.get().ok());
+  EXPECT_TRUE(bg_done.get().ok());
+  EXPECT_EQ(f.model->first_values(), (std::vector<float>{0, 1, 2}));  // ... but live ran first
+}
+
+TEST(Batcher, StopAnswersQueuedFramesWithUnavailable) {
+  auto model = std::make_shared<FakeDepthModel>();
+  auto loaded = FakeLoadedModel(model);
+  model->Hold();
+  auto batcher = Batcher::Create({}, nullptr).value();
+  auto running = Job(loaded);
+  auto running_done = running->result.get_future();
+  ASSERT_TRUE(batcher->Submit(running).ok());
+  model->WaitEntered(1);
+  auto queued = Job(loaded);
+  auto queued_done = queued->result.get_future();
+  ASSERT_TRUE(batcher->Submit(queued).ok());
+  std::thread stopper([&] { batcher->Stop(); });
+  auto r = queued_done.get();
+  EXPECT_EQ(r.status().code(), StatusCode::kUnavailable);
+  model->Release();
+  stopper.join();
+  EXPECT_TRUE(running_done.get().ok());  // the running batch finished
+  EXPECT_EQ(batcher->Submit(Job(loaded)).code(), StatusCode::kUnavailable);
+}
+
+TEST(Batcher, BadOptionsAreRefused) {
+  BatcherOptions o;
+  o.max_batch_size = 0;
+  EXPECT_EQ(Batcher::Create(o, nullptr).status().code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace scat::serve
