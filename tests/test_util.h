@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -28,6 +31,24 @@ inline bool HaveShared(const std::string& sub) { return std::filesystem::exists(
 inline std::string BinDir() {
   const char* env = std::getenv("SCAT_BIN_DIR");
   return env ? env : "build/bin";
+}
+
+struct ProcResult {
+  int code = -1;       // exit status, −1 when it did not exit normally
+  std::string output;  // stdout + stderr
+};
+
+// Runs a shell command line and collects its output.
+inline ProcResult Exec(const std::string& cmd) {
+  ProcResult r;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  int st = ::pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
 }
 
 // A fresh empty directory, removed by the destructor.

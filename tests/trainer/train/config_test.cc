@@ -1,0 +1,87 @@
+// The option table, YAML and --set overrides, validation, and the JSON round trip that
+// checkpoints rely on.
+#include <gtest/gtest.h>
+
+#include "core/io/file.h"
+#include "tests/test_util.h"
+#include "trainer/train/config.h"
+
+namespace scat::train {
+namespace {
+
+TEST(TrainConfigTest, EveryOptionHasADescriptionAndReadsBackItsDefault) {
+  const auto& table = OptionTable();
+  EXPECT_GE(table.size(), 40u);
+  TrainConfig c;
+  for (const auto& o : table) {
+    EXPECT_FALSE(o.description.empty()) << o.key;
+    EXPECT_TRUE(SetOption(&c, o.key, o.default_value).ok()) << o.key << " = " << o.default_value;
+  }
+  EXPECT_EQ(ConfigToJson(c), ConfigToJson(TrainConfig{}));
+  EXPECT_TRUE(ValidateConfig(TrainConfig{}).ok());
+}
+
+TEST(TrainConfigTest, YamlNestedAndDottedThenOverridesWin) {
+  TrainConfig c;
+  ASSERT_TRUE(LoadConfigYaml(&c, "train:\n  batch_size: 4\n  learning_rate: 2.5e-4\nmodel.width: 320\nloss:\n  automask: false\n").ok());
+  EXPECT_EQ(c.batch_size, 4);
+  EXPECT_DOUBLE_EQ(c.learning_rate, 2.5e-4);
+  EXPECT_EQ(c.width, 320);
+  EXPECT_FALSE(c.automask);
+  ASSERT_TRUE(ApplyOverride(&c, "train.batch_size=8").ok());
+  EXPECT_EQ(c.batch_size, 8);
+  ASSERT_TRUE(ApplyOverride(&c, "data.root=/a=b").ok());
+  EXPECT_EQ(c.data_root, "/a=b");
+}
+
+TEST(TrainConfigTest, ErrorsNameTheKeyAndTheValue) {
+  TrainConfig c;
+  auto unknown = ApplyOverride(&c, "train.batchsize=4");
+  EXPECT_EQ(unknown.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(unknown.message().find("train.batchsize"), std::string::npos);
+  auto not_int = ApplyOverride(&c, "train.batch_size=four");
+  EXPECT_EQ(not_int.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(not_int.message().find("'four'"), std::string::npos);
+  EXPECT_EQ(ApplyOverride(&c, "no_equals").code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(LoadConfigYaml(&c, "train: [1, 2").code(), StatusCode::kInvalidArgument);
+  testing::TempDir dir;
+  EXPECT_EQ(LoadConfigFile(&c, dir / "missing.yaml").code(), StatusCode::kNotFound);
+
+  TrainConfig size;
+  size.width = 100;
+  auto bad = ValidateConfig(size);
+  EXPECT_EQ(bad.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.message().find("multiples of 32"), std::string::npos);
+  TrainConfig ids;
+  ids.frame_ids = "-1,0,1";
+  EXPECT_EQ(ValidateConfig(ids).code(), StatusCode::kInvalidArgument);
+  TrainConfig mode;
+  mode.mode = "magic";
+  EXPECT_EQ(ValidateConfig(mode).code(), StatusCode::kInvalidArgument);
+}
+
+TEST(TrainConfigTest, JsonAndYamlRoundTrips) {
+  TrainConfig c;
+  c.learning_rate = 0.1 + 0.2;  // not exactly representable in short decimal
+  c.data_root = "/data/with space";
+  c.max_steps = 123456789012;
+  c.plot = false;
+  auto back = ConfigFromJson(ConfigToJson(c));
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(ConfigToJson(*back), ConfigToJson(c));
+  TrainConfig from_yaml;
+  ASSERT_TRUE(LoadConfigYaml(&from_yaml, ConfigToYaml(c)).ok()) << ConfigToYaml(c);
+  EXPECT_EQ(ConfigToJson(from_yaml), ConfigToJson(c));
+  EXPECT_EQ(ConfigFromJson(nlohmann::json{{"bogus", 1}}).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(TrainConfigTest, FrameIds) {
+  auto ids = ParseFrameIds("0,-1,1");
+  ASSERT_TRUE(ids.ok());
+  EXPECT_EQ(*ids, (std::vector<int>{0, -1, 1}));
+  EXPECT_FALSE(ParseFrameIds("0").ok());
+  EXPECT_FALSE(ParseFrameIds("0,x").ok());
+}
+
+}  // namespace
+}  // namespace scat::train

@@ -1,0 +1,402 @@
+#include "trainer/train/trainer.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "core/checkpoint/model_checkpoint.h"
+#include "core/checkpoint/module_state.h"
+#include "core/estimator/depth_estimator.h"
+#include "core/estimator/depth_model.h"
+#include "core/io/file.h"
+#include "core/kitti/split.h"
+
+namespace scat::train {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kTrainPrefix = "train.";
+
+bool FileExists(const std::string& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+bool LowerIsBetter(const std::string& metric) { return metric != "a1" && metric != "a2" && metric != "a3"; }
+
+double Metric(const metrics::DepthErrors& e, const std::string& name) {
+  const auto j = eval::ErrorsToJson(e);
+  return j.at(name).get<double>();
+}
+
+Architecture ArchitectureOf(const TrainConfig& c) {
+  Architecture a;
+  a.num_layers = c.num_layers;
+  a.kappa = c.kappa;
+  a.kappa_form = c.kappa_form == "per_level" ? KappaForm::kPerLevel : KappaForm::kConstant;
+  a.width = c.width;
+  a.height = c.height;
+  a.min_depth = c.min_depth;
+  a.max_depth = c.max_depth;
+  return a;
+}
+
+torch::Tensor RngState() {
+  auto gen = at::detail::getDefaultCPUGenerator();
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  return gen.get_state();
+}
+
+void SetRngState(const torch::Tensor& state) {
+  auto gen = at::detail::getDefaultCPUGenerator();
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  gen.set_state(state);
+}
+
+NamedTensors Detached(const NamedTensors& in) {
+  NamedTensors out;
+  out.reserve(in.size());
+  for (const auto& [n, t] : in) out.emplace_back(n, t.detach().cpu().clone());
+  return out;
+}
+
+}  // namespace
+
+std::string Trainer::Path(const std::string& name) const { return (fs::path(config_.output_dir) / name).string(); }
+
+double Trainer::LearningRateAt(int64_t epoch) const {
+  return config_.learning_rate * std::pow(config_.scheduler_gamma, static_cast<double>(epoch / config_.scheduler_step_epochs));
+}
+
+int64_t Trainer::total_steps() const {
+  int64_t t = loader_->batches_per_epoch() * config_.epochs;
+  if (config_.max_steps > 0) t = std::min(t, config_.max_steps);
+  return t;
+}
+
+StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
+  RETURN_IF_ERROR(ValidateConfig(config));
+  if (config.data_root.empty()) return InvalidArgumentError("data.root is not set (--data DIR or --set data.root=DIR)");
+  std::unique_ptr<Trainer> t(new Trainer());
+  t->config_ = config;
+  ASSIGN_OR_RETURN(t->frame_ids_, ParseFrameIds(config.frame_ids));
+  ASSIGN_OR_RETURN(t->device_, ParseDevice(config.device));
+  if (config.threads > 0) torch::set_num_threads(config.threads);
+  torch::manual_seed(static_cast<uint64_t>(config.seed));
+
+  // Samples.
+  SampleList samples;
+  if (config.data_source == "kitti") {
+    const std::string split = config.train_split.empty() ? config.data_root + "/splits/train_files.txt" : config.train_split;
+    ASSIGN_OR_RETURN(auto entries, kitti::ReadSplitFile(split));
+    ASSIGN_OR_RETURN(samples, KittiSamples(config.data_root, entries, t->frame_ids_));
+    spdlog::info("training split {}: {} samples ({} skipped: a neighbour frame is missing)", split,
+                 samples.samples.size(), samples.skipped_missing_neighbours);
+  } else {
+    const std::string intr = config.video_intrinsics.empty() ? config.data_root + "/intrinsics.txt" : config.video_intrinsics;
+    ASSIGN_OR_RETURN(samples, VideoFolderSamples(config.data_root, intr, t->frame_ids_));
+    spdlog::info("video folder {}: {} samples ({} frames at the ends skipped)", config.data_root, samples.samples.size(),
+                 samples.skipped_missing_neighbours);
+  }
+  if (static_cast<int>(samples.samples.size()) < config.batch_size) {
+    return InvalidArgumentError("only " + std::to_string(samples.samples.size()) + " training samples, fewer than one batch of " +
+                                std::to_string(config.batch_size));
+  }
+
+  // Validation.
+  if (config.val_split != "none") {
+    std::string split = config.val_split;
+    if (split.empty() && config.data_source == "kitti" && FileExists(config.data_root + "/splits/val_files.txt")) {
+      split = config.data_root + "/splits/val_files.txt";
+    }
+    if (!split.empty()) {
+      ASSIGN_OR_RETURN(t->val_entries_, kitti::ReadSplitFile(split));
+      t->val_root_ = config.data_root;
+      t->val_gt_ = config.val_gt == "velodyne" ? eval::GtSource::kVelodyne : eval::GtSource::kAnnotated;
+      spdlog::info("validation split {}: {} images", split, t->val_entries_.size());
+    }
+  }
+
+  // Networks.
+  const Architecture arch = ArchitectureOf(config);
+  RETURN_IF_ERROR(arch.Validate());
+  t->depth_ = DepthNet(arch);
+  t->pose_ = PoseNet(config.num_layers);
+  if (!config.init_checkpoint.empty()) {
+    ASSIGN_OR_RETURN(auto bundle, LoadModel(config.init_checkpoint, torch::kCPU));
+    RETURN_IF_ERROR(LoadState(*t->depth_, CollectState(*bundle.depth, "depth."), "depth."));
+    if (bundle.pose) RETURN_IF_ERROR(LoadState(*t->pose_, CollectState(*bundle.pose, "pose."), "pose."));
+    spdlog::info("initialised from {} ({}{})", config.init_checkpoint, bundle.metadata.training_mode,
+                 bundle.pose ? "" : ", pose network fresh");
+  }
+  t->depth_->to(t->device_);
+  t->pose_->to(t->device_);
+
+  ModeContext ctx;
+  ctx.depth = t->depth_;
+  ctx.pose = t->pose_;
+  ctx.config = config;
+  ctx.frame_ids = t->frame_ids_;
+  ctx.device = t->device_;
+  ASSIGN_OR_RETURN(t->mode_, MakeTrainingMode(std::move(ctx)));
+
+  DatasetOptions dopt;
+  dopt.width = config.width;
+  dopt.height = config.height;
+  dopt.num_scales = config.num_scales;
+  dopt.augment = true;
+  dopt.seed = static_cast<uint64_t>(config.seed);
+  dopt.augment_options.color_jitter_prob = config.color_jitter_prob;
+  dopt.augment_options.brightness = config.brightness;
+  dopt.augment_options.contrast = config.contrast;
+  dopt.augment_options.saturation = config.saturation;
+  dopt.augment_options.hue = config.hue;
+  dopt.augment_options.flip_prob = config.flip_prob;
+  t->train_ = std::make_shared<MonoDataset>(std::move(samples), dopt);
+  LoaderOptions lopt;
+  lopt.batch_size = config.batch_size;
+  lopt.num_workers = config.num_workers;
+  lopt.prefetch_batches = config.prefetch_batches;
+  lopt.seed = static_cast<uint64_t>(config.seed);
+  t->loader_ = std::make_unique<DataLoader>(t->train_, lopt);
+  return t;
+}
+
+Checkpoint Trainer::Snapshot() const {
+  CheckpointMetadata meta;
+  meta.architecture = depth_->arch();
+  meta.training_mode = config_.mode;
+  meta.hyperparameters = {{"config", ConfigToJson(config_)},
+                          {"resume",
+                           {{"epoch", epoch_},
+                            {"batch", batch_},
+                            {"global_step", global_step_},
+                            {"best", best_ ? nlohmann::json(*best_) : nlohmann::json(nullptr)}}}};
+  meta.data = {{"root", config_.data_root},
+               {"source", config_.data_source},
+               {"train_split", config_.train_split},
+               {"train_samples", train_->size()},
+               {"skipped_missing_neighbours", train_->samples().skipped_missing_neighbours}};
+  Checkpoint c = CheckpointFromModel(meta, depth_, pose_);
+  c.tensors = Detached(c.tensors);
+  NamedTensors state;
+  mode_->CollectState(&state);
+  for (auto& [n, t] : Detached(state)) c.tensors.emplace_back(kTrainPrefix + n, t);
+  c.tensors.emplace_back(std::string(kTrainPrefix) + "rng_state", RngState().clone());
+  return c;
+}
+
+Status Trainer::SaveLast() { return WriteCheckpoint(Path("last.ckpt"), Snapshot()); }
+
+StatusOr<TrainConfig> Trainer::ResumeConfig(const std::string& dir, const std::vector<std::string>& overrides) {
+  ASSIGN_OR_RETURN(auto meta, ReadCheckpointMetadata((fs::path(dir) / "last.ckpt").string()));
+  if (!meta.hyperparameters.contains("config")) {
+    return FailedPreconditionError(dir + "/last.ckpt was not written by scat-train (no configuration)");
+  }
+  ASSIGN_OR_RETURN(auto config, ConfigFromJson(meta.hyperparameters["config"]));
+  for (const auto& o : overrides) RETURN_IF_ERROR(ApplyOverride(&config, o));
+  config.output_dir = dir;
+  return config;
+}
+
+Status Trainer::Resume() {
+  ASSIGN_OR_RETURN(auto ckpt, ReadCheckpoint(Path("last.ckpt")));
+  const auto& resume = ckpt.metadata.hyperparameters.value("resume", nlohmann::json::object());
+  if (!resume.contains("global_step")) return FailedPreconditionError(Path("last.ckpt") + " holds no training position");
+  NamedTensors train_state;
+  torch::Tensor rng;
+  for (const auto& [n, t] : ckpt.tensors) {
+    if (n.rfind(kTrainPrefix, 0) != 0) continue;
+    std::string name = n.substr(std::string(kTrainPrefix).size());
+    if (name == "rng_state") {
+      rng = t;
+    } else {
+      train_state.emplace_back(name, t);
+    }
+  }
+  // Check everything before changing anything.
+  DepthNet depth_check(depth_->arch());
+  RETURN_IF_ERROR(LoadState(*depth_check, ckpt.tensors, "depth."));
+  RETURN_IF_ERROR(LoadState(*depth_, ckpt.tensors, "depth."));
+  RETURN_IF_ERROR(LoadState(*pose_, ckpt.tensors, "pose."));
+  RETURN_IF_ERROR(mode_->LoadState(train_state));
+  if (rng.defined()) SetRngState(rng);
+  epoch_ = resume.value("epoch", int64_t{0});
+  batch_ = resume.value("batch", int64_t{0});
+  global_step_ = resume.value("global_step", int64_t{0});
+  if (resume.contains("best") && resume["best"].is_number()) best_ = resume["best"].get<double>();
+  resumed_from_step_ = global_step_;
+  spdlog::info("resumed {} at step {} (epoch {}, batch {})", Path("last.ckpt"), global_step_, epoch_, batch_);
+  return Status::Ok();
+}
+
+StatusOr<std::optional<metrics::DepthErrors>> Trainer::Validate() {
+  if (val_entries_.empty()) return std::optional<metrics::DepthErrors>();
+  CheckpointMetadata meta;
+  meta.architecture = depth_->arch();
+  ASSIGN_OR_RETURN(auto bundle, ModelFromCheckpoint(CheckpointFromModel(meta, depth_, pose_), device_));
+  std::shared_ptr<const DepthModel> model = MakeTorchDepthModel(std::move(bundle), device_);
+  DepthEstimatorOptions eopt;
+  eopt.device = config_.device;
+  ASSIGN_OR_RETURN(auto estimator, DepthEstimator::Create(model, eopt));
+  eval::EvaluationOptions opt;
+  opt.gt = val_gt_;
+  opt.max_images = config_.val_max_images;
+  opt.threads = config_.num_workers;
+  ASSIGN_OR_RETURN(auto result, eval::EvaluateDepth(*estimator, val_root_, val_entries_, opt));
+  return std::optional<metrics::DepthErrors>(result.mean);
+}
+
+StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
+  std::error_code ec;
+  fs::create_directories(config_.output_dir, ec);
+  if (ec) return InternalError("cannot create " + config_.output_dir + ": " + ec.message());
+  if (resumed_from_step_ < 0 && FileExists(Path("last.ckpt"))) {
+    return FailedPreconditionError(config_.output_dir + " already holds a run (last.ckpt): resume it with --resume or choose another output.dir");
+  }
+  RETURN_IF_ERROR(WriteFileAtomic(Path("config.yaml"), ConfigToYaml(config_)));
+  ASSIGN_OR_RETURN(auto log, JsonlLog::Open(Path("log.jsonl"), std::max<int64_t>(resumed_from_step_, 0)));
+
+  const bool tty = ::isatty(2) == 1;
+  const int64_t total = total_steps();
+  const int64_t per_epoch = loader_->batches_per_epoch();
+  const auto run_start = std::chrono::steady_clock::now();
+  const int64_t first_step = global_step_;
+  auto window_start = run_start;
+  double window_wait = 0, window_fwd = 0, window_bwd = 0, window_opt = 0, window_loss = 0, total_wait = 0;
+  int window_steps = 0;
+  TrainSummary summary;
+  int64_t validated_at = -1;
+
+  auto validate = [&]() -> Status {
+    ASSIGN_OR_RETURN(auto errors, Validate());
+    validated_at = global_step_;
+    if (!errors) return Status::Ok();
+    summary.last_validation = errors;
+    nlohmann::json rec = {{"step", global_step_}, {"epoch", epoch_}};
+    const nlohmann::json values = eval::ErrorsToJson(*errors);
+    for (const auto& [k, v] : values.items()) rec["val_" + k] = v;
+    RETURN_IF_ERROR(log.Append(rec));
+    const double value = Metric(*errors, config_.best_metric);
+    spdlog::info("validation at step {}: abs_rel {:.4f} sq_rel {:.4f} rmse {:.3f} a1 {:.4f}", global_step_, errors->abs_rel,
+                 errors->sq_rel, errors->rmse, errors->a1);
+    const bool better = !best_ || (LowerIsBetter(config_.best_metric) ? value < *best_ : value > *best_);
+    if (better) {
+      best_ = value;
+      CheckpointMetadata meta;
+      meta.architecture = depth_->arch();
+      meta.training_mode = config_.mode;
+      meta.hyperparameters = {{"config", ConfigToJson(config_)}};
+      meta.data = {{"root", config_.data_root}, {"train_split", config_.train_split}, {"train_samples", train_->size()}};
+      meta.evaluation = {{"validation", {{"step", global_step_}, {"gt", eval::GtSourceName(val_gt_)}, {"images", val_entries_.size()},
+                                         {"errors", eval::ErrorsToJson(*errors)}}}};
+      Checkpoint c = CheckpointFromModel(meta, depth_, pose_);
+      c.tensors = Detached(c.tensors);
+      RETURN_IF_ERROR(WriteCheckpoint(Path("best.ckpt"), c));
+      spdlog::info("best {} so far ({:.4f}): wrote {}", config_.best_metric, value, Path("best.ckpt"));
+    }
+    summary.best_value = best_;
+    return Status::Ok();
+  };
+
+  bool done = global_step_ >= total;
+  while (!done && epoch_ < config_.epochs) {
+    const double lr = LearningRateAt(epoch_);
+    mode_->SetLearningRate(lr);
+    loader_->StartEpoch(epoch_, batch_);
+    for (;;) {
+      double wait = 0;
+      auto next = loader_->Next(&wait);
+      if (!next) break;
+      if (!next->ok()) return next->status();
+      Batch batch = device_.is_cpu() ? std::move(next->value()) : next->value().To(device_);
+      ASSIGN_OR_RETURN(auto stats, mode_->Step(batch));
+      ++batch_;
+      ++global_step_;
+      window_wait += wait;
+      total_wait += wait;
+      window_fwd += stats.forward_s;
+      window_bwd += stats.backward_s;
+      window_opt += stats.optimizer_s;
+      window_loss += stats.loss;
+      ++window_steps;
+      const bool last_step = global_step_ >= total;
+      if (global_step_ % config_.log_every_steps == 0 || last_step) {
+        const auto now = std::chrono::steady_clock::now();
+        const double window_s = std::chrono::duration<double>(now - window_start).count();
+        const double run_s = std::chrono::duration<double>(now - run_start).count();
+        StepRecord r;
+        r.step = global_step_;
+        r.epoch = epoch_;
+        r.loss = window_loss / window_steps;
+        r.lr = lr;
+        r.images_per_s = window_s > 0 ? window_steps * config_.batch_size / window_s : 0;
+        r.data_wait_share = window_s > 0 ? window_wait / window_s : 0;
+        r.forward_s = window_fwd / window_steps;
+        r.backward_s = window_bwd / window_steps;
+        r.optimizer_s = window_opt / window_steps;
+        r.data_s = window_wait / window_steps;
+        for (const auto& [k, v] : stats.extra) r.extra[k] = v;
+        const double eta = run_s / static_cast<double>(global_step_ - first_step) * static_cast<double>(total - global_step_);
+        const std::string line = ProgressLine(r, total, eta);
+        if (tty) {
+          std::fprintf(stderr, "\r%s", line.c_str());
+          if (last_step) std::fprintf(stderr, "\n");
+        } else {
+          std::fprintf(stderr, "%s\n", line.c_str());
+        }
+        std::fflush(stderr);
+        RETURN_IF_ERROR(log.Append(r.ToJson()));
+        window_start = now;
+        window_wait = window_fwd = window_bwd = window_opt = window_loss = 0;
+        window_steps = 0;
+      }
+      const bool interrupted = stop != nullptr && stop->load();
+      if ((config_.checkpoint_every_steps > 0 && global_step_ % config_.checkpoint_every_steps == 0) || interrupted) {
+        RETURN_IF_ERROR(SaveLast());
+      }
+      if (interrupted) {
+        if (tty) std::fprintf(stderr, "\n");
+        spdlog::info("interrupted at step {}: saved {}", global_step_, Path("last.ckpt"));
+        summary.interrupted = true;
+        done = true;
+        break;
+      }
+      if (last_step) {
+        done = true;
+        break;
+      }
+    }
+    if (summary.interrupted) break;
+    if (batch_ >= per_epoch) {  // the epoch is complete
+      ++epoch_;
+      batch_ = 0;
+      RETURN_IF_ERROR(validate());
+      RETURN_IF_ERROR(SaveLast());
+      ++summary.epochs_done;
+    }
+  }
+  if (!summary.interrupted) {
+    if (validated_at != global_step_) RETURN_IF_ERROR(validate());
+    RETURN_IF_ERROR(SaveLast());
+    if (config_.plot) {
+      ASSIGN_OR_RETURN(auto records, ReadJsonl(Path("log.jsonl")));
+      Status s = WriteLossPlot(Path("loss.png"), records, config_.mode + " training loss");
+      if (!s.ok()) spdlog::warn("no loss plot: {}", s.ToString());
+    }
+  }
+  summary.steps = global_step_;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
+  const int64_t steps_here = global_step_ - first_step;
+  summary.images_per_s = summary.seconds > 0 ? steps_here * config_.batch_size / summary.seconds : 0;
+  summary.data_wait_share = summary.seconds > 0 ? total_wait / summary.seconds : 0;
+  return summary;
+}
+
+}  // namespace scat::train

@@ -1,0 +1,110 @@
+// scat-train: self-supervised depth training (Monodepth2 losses; SCAT modes to come).
+//
+//   scat-train --data DIR [--config FILE.yaml] [--set key=value ...] [--output DIR]
+//   scat-train --resume --output DIR [--set key=value ...]
+//   scat-train --plot --output DIR          (re-draw DIR/loss.png from DIR/log.jsonl)
+//
+// Every option has a dotted key, a default and a description (listed by --help and in
+// docs/training.md); YAML files give them as nested maps, --set overrides the file.
+// Ctrl-C (SIGINT) or SIGTERM saves last.ckpt and exits with 130; --resume continues it.
+// Exit codes: 0 done, 1 a training error, 2 bad arguments or data, 130 interrupted.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+#include <sstream>
+#include <unistd.h>
+
+#include "trainer/train/config.h"
+#include "trainer/train/progress.h"
+#include "trainer/train/trainer.h"
+
+using namespace scat;
+using namespace scat::train;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void OnSignal(int) {
+  if (g_stop.exchange(true)) _exit(130);  // a second Ctrl-C does not wait
+}
+
+std::string OptionsHelp() {
+  std::ostringstream os;
+  os << "\nConfiguration keys (YAML file or --set key=value), with defaults:\n";
+  for (const auto& o : OptionTable()) {
+    os << "  " << o.key << " = " << (o.default_value.empty() ? "\"\"" : o.default_value) << "\n      " << o.description << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"scat-train: self-supervised monocular depth training"};
+  std::string config_file, data, output;
+  std::vector<std::string> overrides;
+  bool resume = false, plot_only = false, print_config = false;
+  app.add_option("--config", config_file, "YAML configuration file");
+  app.add_option("--set", overrides, "override one option: key=value (repeatable)");
+  app.add_option("--data", data, "dataset root (same as --set data.root=DIR)");
+  app.add_option("--output", output, "run folder (same as --set output.dir=DIR)");
+  app.add_flag("--resume", resume, "continue the run in --output from its last.ckpt");
+  app.add_flag("--plot", plot_only, "only re-draw <output>/loss.png from <output>/log.jsonl");
+  app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
+  app.footer(OptionsHelp());
+  CLI11_PARSE(app, argc, argv);
+
+  auto fail = [](const Status& s, int code) {
+    spdlog::error("{}", s.ToString());
+    return code;
+  };
+
+  TrainConfig config;
+  if (resume) {
+    if (output.empty()) return fail(InvalidArgumentError("--resume needs --output DIR (the run folder)"), 2);
+    auto c = Trainer::ResumeConfig(output, overrides);
+    if (!c.ok()) return fail(c.status(), 2);
+    config = *c;
+  } else {
+    if (!config_file.empty()) {
+      if (Status s = LoadConfigFile(&config, config_file); !s.ok()) return fail(s, 2);
+    }
+    if (!data.empty()) config.data_root = data;
+    if (!output.empty()) config.output_dir = output;
+    for (const auto& o : overrides) {
+      if (Status s = ApplyOverride(&config, o); !s.ok()) return fail(s, 2);
+    }
+  }
+  if (print_config) {
+    std::fputs(ConfigToYaml(config).c_str(), stdout);
+    return 0;
+  }
+  if (plot_only) {
+    auto records = ReadJsonl(config.output_dir + "/log.jsonl");
+    if (!records.ok()) return fail(records.status(), 2);
+    if (Status s = WriteLossPlot(config.output_dir + "/loss.png", *records, config.mode + " training loss"); !s.ok()) {
+      return fail(s, 1);
+    }
+    spdlog::info("wrote {}/loss.png", config.output_dir);
+    return 0;
+  }
+
+  auto trainer = Trainer::Create(config);
+  if (!trainer.ok()) return fail(trainer.status(), 2);
+  if (resume) {
+    if (Status s = (*trainer)->Resume(); !s.ok()) return fail(s, 2);
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  spdlog::info("training {} R{} at {}x{}, batch {}, {} steps in total, run folder {}", config.mode, config.num_layers,
+               config.width, config.height, config.batch_size, (*trainer)->total_steps(), config.output_dir);
+  auto summary = (*trainer)->Run(&g_stop);
+  if (!summary.ok()) return fail(summary.status(), 1);
+  spdlog::info("{} at step {}: {:.2f} images/s, {:.0f}% waiting for data, {:.0f} s", summary->interrupted ? "stopped" : "done",
+               summary->steps, summary->images_per_s, 100 * summary->data_wait_share, summary->seconds);
+  if (summary->best_value) spdlog::info("best {}: {:.4f} ({}/best.ckpt)", config.best_metric, *summary->best_value, config.output_dir);
+  return summary->interrupted ? 130 : 0;
+}
