@@ -52,7 +52,11 @@ StatusOr<cv::Mat> DrawRrChart(const metrics::RobustnessSummary& s, const RrChart
   if (o.width < 200 || o.height < 200) return InvalidArgumentError("chart must be at least 200 x 200 pixels");
   try {
     cv::Mat img(o.height, o.width, CV_8UC3, kWhite);
-    const int left = 60, right = 20, top = 50, bottom = 130;
+    // Room below the axis for the longest name, written upwards.
+    int longest = 0;
+    for (const auto& c : s.corruptions)
+      longest = std::max(longest, cv::getTextSize(c.corruption, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, nullptr).width);
+    const int left = 60, right = 20, top = 50, bottom = std::min(o.height / 2, longest + 20);
     const int pw = o.width - left - right, ph = o.height - top - bottom;
     double top_value = 100;
     for (const auto& c : s.corruptions) top_value = std::max(top_value, 100 * c.rr);
@@ -82,8 +86,10 @@ StatusOr<cv::Mat> DrawRrChart(const metrics::RobustnessSummary& s, const RrChart
     // mRR, dashed.
     const int ym = y_of(s.mrr);
     for (int x = left; x < left + pw; x += 12) cv::line(img, {x, ym}, {std::min(x + 6, left + pw), ym}, kInk, 1);
-    cv::putText(img, "mRR " + Percent(s.mrr, 2), {left + pw - 110, ym - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1,
-                cv::LINE_AA);
+    // Its label in the title row, clear of the bar values.
+    const std::string mrr = "- - mRR " + Percent(s.mrr, 2) + " %";
+    const int mw = cv::getTextSize(mrr, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, nullptr).width;
+    cv::putText(img, mrr, {left + pw - mw, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.5, kInk, 1, cv::LINE_AA);
     cv::line(img, {left, top}, {left, top + ph}, kInk, 1);
     cv::line(img, {left, top + ph}, {left + pw, top + ph}, kInk, 1);
     cv::putText(img, "RR %", {8, top - 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, kInk, 1, cv::LINE_AA);

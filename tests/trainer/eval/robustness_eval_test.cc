@@ -174,12 +174,16 @@ TEST(RrChartTest, DrawsOneBarPerCorruptionAndWritesAPng) {
   ASSERT_TRUE(img.ok()) << img.status();
   EXPECT_EQ(img->size(), cv::Size(1200, 520));
   EXPECT_EQ(img->type(), CV_8UC3);
-  // Plot area: x 60..1180, y 50..390, y axis 0..120 %. Bar 2 (70 %) is centred at x = 900: its
-  // pixels at 50 % height are the data & processing green; above 70 % it is background.
-  const int y50 = 50 + int(340 * (1 - 50.0 / 120)), y90 = 50 + int(340 * (1 - 90.0 / 120));
-  EXPECT_EQ(img->at<cv::Vec3b>(y50, 900), cv::Vec3b(84, 170, 84));
-  EXPECT_EQ(img->at<cv::Vec3b>(y50, 340), cv::Vec3b(196, 132, 52));  // weather blue, 99 %
-  EXPECT_EQ(img->at<cv::Vec3b>(y90, 900), cv::Vec3b(255, 255, 255));
+  // Two slots across x 60..1180: bars centred at x = 340 and 900, their heights in proportion
+  // to the RR, in the group colours (weather blue, data & processing green).
+  auto bar_height = [&](int x, cv::Vec3b colour) {
+    int n = 0;
+    for (int y = 0; y < img->rows; ++y) n += img->at<cv::Vec3b>(y, x) == colour;
+    return n;
+  };
+  const int blue = bar_height(340, cv::Vec3b(196, 132, 52)), green = bar_height(900, cv::Vec3b(84, 170, 84));
+  ASSERT_GT(blue, 100);
+  EXPECT_NEAR(double(green) / blue, 0.70 / 0.99, 0.01);
   TempDir dir;
   ASSERT_TRUE(WriteRrChart(dir / "rr.png", s).ok());
   auto back = ReadImage(dir / "rr.png");
