@@ -94,9 +94,9 @@ StatusOr<ReloadResult> ModelManager::Reload(const std::string& checkpoint) {
   const fs::path canon_dir = fs::weakly_canonical(dir, ec);
   const fs::path canon = fs::weakly_canonical(target, ec);
   auto rel = canon.lexically_relative(canon_dir);
-  if (ec || rel.empty() || *rel.begin() == "..")
-    return PermissionDeniedError("checkpoint " + checkpoint + " is outside the model directory " + dir);
-  auto r = Load(canon.string());
+  StatusOr<ReloadResult> r =
+      PermissionDeniedError("checkpoint " + checkpoint + " is outside the model directory " + dir);
+  if (!ec && !rel.empty() && *rel.begin() != "..") r = Load(canon.string());
   if (metrics_) metrics_->ReloadDone(r.ok());
   if (!r.ok()) spdlog::warn("reload refused, {} keeps serving: {}", current->identity.model_id, r.status().ToString());
   return r;

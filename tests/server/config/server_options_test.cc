@@ -1,0 +1,62 @@
+// ServerOptions: defaults, YAML over defaults, strictness about unknown keys and bad values.
+#include "server/config/server_options.h"
+
+#include <gtest/gtest.h>
+
+namespace scat::serve {
+namespace {
+
+TEST(ServerOptions, DocumentedDefaults) {
+  ServerOptions o;
+  EXPECT_EQ(o.port, 50051);
+  EXPECT_EQ(o.metrics_port, 9090);
+  EXPECT_EQ(o.max_message_bytes, 64LL << 20);
+  EXPECT_EQ(o.max_pixels, 16LL << 20);
+  EXPECT_EQ(o.batching.max_batch_size, 8);
+  EXPECT_EQ(o.batching.max_queue_delay_us, 0);
+  EXPECT_EQ(o.batching.max_queue_size, 64);
+  EXPECT_EQ(o.batching.inference_threads, 1);
+  EXPECT_EQ(o.drain_grace_seconds, 30);
+  EXPECT_EQ(o.Validate().code(), StatusCode::kInvalidArgument);  // no model yet
+  o.model_path = "m.ckpt";
+  EXPECT_TRUE(o.Validate().ok());
+}
+
+TEST(ServerOptions, YamlOverridesDefaults) {
+  ServerOptions o;
+  ASSERT_TRUE(ApplyYamlText(R"(
+model: { path: models/x.ckpt, warmup_runs: 3, device: cpu }
+server: { port: 6000, max_pixels: 1000, drain_grace_seconds: 2.5 }
+batching: { max_batch_size: 4, max_queue_delay_us: 500, inference_threads: 2 }
+metrics: { port: -1 }
+)",
+                            &o)
+                  .ok());
+  EXPECT_EQ(o.model_path, "models/x.ckpt");
+  EXPECT_EQ(o.warmup_runs, 3);
+  EXPECT_EQ(o.port, 6000);
+  EXPECT_EQ(o.max_pixels, 1000);
+  EXPECT_DOUBLE_EQ(o.drain_grace_seconds, 2.5);
+  EXPECT_EQ(o.batching.max_batch_size, 4);
+  EXPECT_EQ(o.batching.max_queue_delay_us, 500);
+  EXPECT_EQ(o.batching.inference_threads, 2);
+  EXPECT_EQ(o.metrics_port, -1);
+  EXPECT_EQ(o.batching.max_queue_size, 64);  // untouched
+  EXPECT_TRUE(o.Validate().ok());
+}
+
+TEST(ServerOptions, UnknownKeysAndBadValuesAreErrors) {
+  ServerOptions o;
+  Status s = ApplyYamlText("batching: { max_batch: 4 }", &o);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(s.message(), "config: unknown key 'batching.max_batch'");
+  s = ApplyYamlText("serving: {}", &o);
+  EXPECT_EQ(s.message(), "config: unknown section 'serving'");
+  s = ApplyYamlText("server: { port: fifty }", &o);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(s.message().rfind("config: bad value for 'server.port'", 0), 0u) << s.message();
+  EXPECT_EQ(ApplyYamlFile("/nonexistent/serve.yaml", &o).code(), StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace scat::serve
