@@ -126,11 +126,12 @@ std::vector<std::shared_ptr<BatchJob>> Batcher::TakeBatch(std::unique_lock<std::
     lock.unlock();
     for (auto& j : dropped) {
       const double waited_ms = 1000 * SecondsBetween(j->enqueued, now);
-      if (j->is_cancelled && j->is_cancelled())
-        j->result.set_value(CancelledError("call cancelled by the client while queued"));
-      else
+      // An expired deadline also cancels the call server-side: report the deadline.
+      if (j->deadline <= now)
         j->result.set_value(DeadlineExceededError("deadline expired after " + std::to_string(waited_ms) +
                                                   " ms in the queue, before inference"));
+      else
+        j->result.set_value(CancelledError("call cancelled by the client while queued"));
     }
     lock.lock();
   }
