@@ -261,6 +261,7 @@ int Bench(const DepthClient& c, const std::string& input, const std::string& syn
 int main(int argc, char** argv) {
   CLI::App app{"scat-client: talk to scat-serve"};
   app.require_subcommand(1);
+  app.fallthrough();  // --server and --timeout may follow the sub-command
   ClientOptions opts;
   app.add_option("--server", opts.server, "host:port of scat-serve")->capture_default_str();
   app.add_option("--timeout", opts.timeout_seconds, "deadline of each call, seconds")->capture_default_str();

@@ -1,0 +1,76 @@
+"""DepthClient: a thin, typed wrapper over the generated DepthService stub."""
+import grpc
+
+from scatdepth.v1 import depth_service_pb2 as pb
+from scatdepth.v1 import depth_service_pb2_grpc as pb_grpc
+
+# The server's default; gRPC's own 4 MiB is too small for depth maps.
+MAX_MESSAGE_BYTES = 64 * 1024 * 1024
+
+OUTPUT_FORMATS = {
+    "float32": pb.OUTPUT_FORMAT_FLOAT32,
+    "png16": pb.OUTPUT_FORMAT_PNG16,
+    "color": pb.OUTPUT_FORMAT_COLOR_PNG,
+}
+
+
+class RpcFailure(Exception):
+    """A failed call: `code` is the gRPC status name (e.g. "INVALID_ARGUMENT")."""
+
+    def __init__(self, method, error):
+        self.code = error.code().name
+        self.details = error.details()
+        super().__init__(f"{method} failed: {self.code}: {self.details}")
+
+
+class DepthClient:
+    """One channel to scat-serve. Thread-safe like the gRPC channel beneath it."""
+
+    def __init__(self, server="127.0.0.1:50051", timeout=30.0):
+        options = [("grpc.max_receive_message_length", MAX_MESSAGE_BYTES),
+                   ("grpc.max_send_message_length", MAX_MESSAGE_BYTES)]
+        self._channel = grpc.insecure_channel(server, options=options)
+        self._stub = pb_grpc.DepthServiceStub(self._channel)
+        self.timeout = timeout
+
+    def close(self):
+        self._channel.close()
+
+    def _call(self, method, request):
+        try:
+            return getattr(self._stub, method)(request, timeout=self.timeout)
+        except grpc.RpcError as e:
+            raise RpcFailure(method, e) from None
+
+    def ready(self):
+        return self._call("ServerReady", pb.ServerReadyRequest()).ready
+
+    def metadata(self):
+        return self._call("GetModelMetadata", pb.GetModelMetadataRequest())
+
+    def estimate(self, encoded_image, output_format="png16", scale=0.0, request_id=""):
+        """Depth for PNG/JPEG bytes. Returns the EstimateResponse."""
+        req = pb.EstimateRequest(
+            image=pb.Image(encoded=encoded_image),
+            options=pb.EstimateOptions(output_format=OUTPUT_FORMATS[output_format], scale=scale,
+                                       request_id=request_id))
+        return self._call("Estimate", req)
+
+    def stress(self, encoded_image, corruptions=(), severities=(), ground_truth_png16=b"", seed=0,
+               on_progress=None):
+        """Runs a stress test; calls on_progress(StressProgress) per case; returns the StressReport."""
+        req = pb.StressTestRequest(image=pb.Image(encoded=encoded_image), corruptions=list(corruptions),
+                                   severities=list(severities), ground_truth_png16=ground_truth_png16,
+                                   seed=seed)
+        report = None
+        try:
+            for msg in self._stub.StressTest(req, timeout=self.timeout):
+                if msg.HasField("progress") and on_progress:
+                    on_progress(msg.progress)
+                if msg.HasField("report"):
+                    report = msg.report
+        except grpc.RpcError as e:
+            raise RpcFailure("StressTest", e) from None
+        if report is None:
+            raise RuntimeError("StressTest ended without a report")
+        return report

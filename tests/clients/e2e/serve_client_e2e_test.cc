@@ -1,0 +1,229 @@
+// End to end on the real binaries: scat-serve on a free loopback port, scat-client and the
+// Python client against it, /metrics scraped and checked with promtool, SIGTERM -> exit 0.
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "core/io/npy.h"
+#include "tests/test_util.h"
+
+extern char** environ;
+
+namespace scat {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::BinDir;
+using testing::TempDir;
+
+struct Outcome {
+  int code;
+  std::string output;
+};
+
+Outcome Shell(const std::string& cmd) {
+  Outcome r{-1, ""};
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string HttpGet(int port, const std::string& path) {
+  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string out;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
+    const std::string req = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
+    if (::send(fd, req.data(), req.size(), 0) >= 0) {
+      char buf[4096];
+      ssize_t n;
+      while ((n = ::recv(fd, buf, sizeof buf, 0)) > 0) out.append(buf, n);
+    }
+  }
+  ::close(fd);
+  return out;
+}
+
+class ServeClientE2E : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    bin_ = BinDir();
+    for (const char* b : {"scat-serve", "scat-client", "scat-init-model"})
+      if (!fs::exists(bin_ + "/" + b)) GTEST_SKIP() << bin_ << "/" << b << " is not built";
+    model_ = tmp_ / "tiny.ckpt";
+    ASSERT_EQ(Shell(bin_ + "/scat-init-model --output " + model_ + " --width 128 --height 64 --seed 3").code, 0);
+    cv::Mat img(96, 160, CV_8UC3);
+    cv::randu(img, 0, 255);
+    frame_ = tmp_ / "frame.png";
+    ASSERT_TRUE(cv::imwrite(frame_, img));
+    log_ = tmp_ / "serve.log";
+
+    std::vector<std::string> args = {bin_ + "/scat-serve", "--model", model_, "--host", "127.0.0.1", "--port", "0",
+                                     "--metrics-host", "127.0.0.1", "--metrics-port", "0", "--warmup-runs", "1",
+                                     "--drain-grace-seconds", "5"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    ASSERT_EQ(posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+
+    // The log names the ports it bound ("listening on 127.0.0.1:P (metrics http://127.0.0.1:M/metrics)")
+    // and says "ready:" once the model is warmed up.
+    const std::regex ports(R"(listening on 127\.0\.0\.1:(\d+) \(metrics http://127\.0\.0\.1:(\d+)/metrics\))");
+    for (int i = 0; i < 1200; ++i) {
+      const std::string text = ReadText(log_);
+      std::smatch m;
+      if (std::regex_search(text, m, ports) && text.find("ready:") != std::string::npos) {
+        port_ = std::stoi(m[1]);
+        metrics_port_ = std::stoi(m[2]);
+        break;
+      }
+      int status;
+      ASSERT_EQ(::waitpid(pid_, &status, WNOHANG), 0) << "scat-serve exited:\n" << text;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    ASSERT_GT(port_, 0) << ReadText(log_);
+    server_ = "127.0.0.1:" + std::to_string(port_);
+  }
+  void TearDown() override {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  std::string Client(const std::string& args) { return bin_ + "/scat-client " + args + " --server " + server_; }
+
+  TempDir tmp_;
+  std::string bin_, model_, frame_, log_, server_;
+  pid_t pid_ = -1;
+  int port_ = 0, metrics_port_ = 0;
+};
+
+TEST_F(ServeClientE2E, ClientsMetricsAndCleanStop) {
+  // health: exit 0 only when ready.
+  Outcome health = Shell(bin_ + "/scat-client health --server " + server_);
+  EXPECT_EQ(health.code, 0) << health.output;
+  EXPECT_NE(health.output.find("ready: SERVING"), std::string::npos) << health.output;
+
+  // info
+  Outcome info = Shell(bin_ + "/scat-client info --server " + server_);
+  EXPECT_EQ(info.code, 0) << info.output;
+  EXPECT_NE(info.output.find("model: tiny.ckpt"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("input 128x64"), std::string::npos) << info.output;
+
+  // estimate: png16 and npy at the frame's size.
+  const std::string out = tmp_ / "out";
+  Outcome est = Shell(bin_ + "/scat-client estimate --server " + server_ + " --input " + frame_ + " --output " + out +
+                  " --format png16,npy,color");
+  ASSERT_EQ(est.code, 0) << est.output;
+  cv::Mat png = cv::imread(out + "/frame_depth.png", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(png.type(), CV_16UC1);
+  EXPECT_EQ(png.cols, 160);
+  EXPECT_EQ(png.rows, 96);
+  auto npy = ReadNpy(out + "/frame.npy");
+  ASSERT_TRUE(npy.ok()) << npy.status();
+  EXPECT_EQ(npy->sizes(), (std::vector<int64_t>{96, 160}));
+  EXPECT_GT(npy->min().item<float>(), 0);
+  EXPECT_TRUE(fs::exists(out + "/frame_color.png"));
+
+  // An error prints the status name and message and exits non-zero.
+  const std::string junk = tmp_ / "junk.png";
+  std::ofstream(junk) << "not a png";
+  Outcome bad = Shell(bin_ + "/scat-client estimate --server " + server_ + " --input " + junk + " --output " + out);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.output.find("INVALID_ARGUMENT: cannot decode image"), std::string::npos) << bad.output;
+
+  // stress: the robustness table.
+  Outcome stress = Shell(bin_ + "/scat-client stress --server " + server_ + " --input " + frame_ +
+                     " --corruptions fog,pixelate --severities 1,2");
+  ASSERT_EQ(stress.code, 0) << stress.output;
+  EXPECT_NE(stress.output.find("4 cases"), std::string::npos) << stress.output;
+  EXPECT_NE(stress.output.find("pixelate"), std::string::npos) << stress.output;
+  EXPECT_NE(stress.output.find("mRR"), std::string::npos) << stress.output;
+
+  // bench: bounded and self-stopping.
+  Outcome bench = Shell(bin_ + "/scat-client bench --server " + server_ + " --synthetic 128x64 --concurrency 2 --requests 6");
+  ASSERT_EQ(bench.code, 0) << bench.output;
+  EXPECT_NE(bench.output.find("6 ok"), std::string::npos) << bench.output;
+
+  // The Python client with the stubs generated at build time.
+  const std::string stubs = fs::path(bin_).parent_path().string() + "/python";
+  if (fs::exists("/usr/bin/python3") && fs::exists(stubs + "/scatdepth/v1/depth_service_pb2.py")) {
+    const std::string py = "PYTHONPATH=clients/python SCAT_PYTHON_STUBS=" + stubs + " /usr/bin/python3 -m scatdepth_client";
+    Outcome pest = Shell(py + " --server " + server_ + " estimate --input " + frame_ + " --output " + tmp_ / "py" +
+                     " --format npy");
+    EXPECT_EQ(pest.code, 0) << pest.output;
+    auto pnpy = ReadNpy(tmp_ / "py/frame.npy");
+    ASSERT_TRUE(pnpy.ok()) << pnpy.status();
+    EXPECT_LT((*pnpy - *npy).abs().max().item<float>(), 1e-6);  // same server, same model, same frame
+    Outcome pstress = Shell(py + " --server " + server_ + " stress --input " + frame_ + " --corruptions fog --severities 1");
+    EXPECT_EQ(pstress.code, 0) << pstress.output;
+    EXPECT_NE(pstress.output.find("mRR"), std::string::npos) << pstress.output;
+    Outcome pbad = Shell(py + " --server " + server_ + " stress --input " + frame_ + " --corruptions smog");
+    EXPECT_EQ(pbad.code, 1);
+    EXPECT_NE(pbad.output.find("INVALID_ARGUMENT: unknown corruption 'smog'"), std::string::npos) << pbad.output;
+  } else {
+    ADD_FAILURE() << "no /usr/bin/python3 or no generated stubs in " << stubs;
+  }
+
+  // /metrics: the real exposition, valid for promtool, counting what we sent.
+  const std::string http = HttpGet(metrics_port_, "/metrics");
+  ASSERT_EQ(http.rfind("HTTP/1.1 200", 0), 0u) << http.substr(0, 200);
+  const std::string body = http.substr(http.find("\r\n\r\n") + 4);
+  EXPECT_NE(body.find("scat_requests_total{code=\"INVALID_ARGUMENT\",method=\"Estimate\"} 1"), std::string::npos);
+  EXPECT_NE(body.find("scat_stress_tests_total{code=\"OK\"} 2"), std::string::npos);
+  EXPECT_NE(body.find("scat_server_ready 1"), std::string::npos);
+  if (fs::exists("/usr/bin/promtool")) {
+    const std::string metrics_file = tmp_ / "metrics.txt";
+    std::ofstream(metrics_file) << body;
+    Outcome check = Shell("/usr/bin/promtool check metrics < " + metrics_file);
+    EXPECT_EQ(check.code, 0) << check.output;
+  }
+
+  // SIGTERM: drain and exit 0.
+  ASSERT_EQ(::kill(pid_, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid_, &status, 0), pid_);
+  pid_ = -1;
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << ReadText(log_);
+  EXPECT_NE(ReadText(log_).find("server stopped"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace scat
