@@ -25,7 +25,13 @@ class BaselineMode : public TrainingMode {
   explicit BaselineMode(ModeContext c)
       : c_(std::move(c)),
         loss_options_(LossOptionsOf(c_.config)),
-        adam_(Parameters(c_.depth, c_.pose), torch::optim::AdamOptions(c_.config.learning_rate)) {}
+        format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
+        adam_(Parameters(c_.depth, c_.pose), torch::optim::AdamOptions(c_.config.learning_rate)) {
+    if (c_.config.channels_last) {
+      ToChannelsLast(*c_.depth);
+      ToChannelsLast(*c_.pose);
+    }
+  }
 
   std::string name() const override { return "baseline"; }
 
@@ -35,7 +41,7 @@ class BaselineMode : public TrainingMode {
       c_.depth->train();
       c_.pose->train();
       auto t0 = std::chrono::steady_clock::now();
-      auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_);
+      auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_);
       stats.forward_s = Since(t0);
       stats.loss = out.loss.total.item<double>();
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
@@ -62,6 +68,7 @@ class BaselineMode : public TrainingMode {
  private:
   ModeContext c_;
   loss::MonodepthLossOptions loss_options_;
+  torch::MemoryFormat format_;
   torch::optim::Adam adam_;
 };
 

@@ -49,6 +49,7 @@ const std::vector<Binding>& Bindings() {
       Bind("train.batch_size", &TrainConfig::batch_size, "samples per step"),
       Bind("train.epochs", &TrainConfig::epochs, "passes over the training split"),
       Bind("train.max_steps", &TrainConfig::max_steps, "stop after this many steps in total; 0 = all epochs"),
+      Bind("train.time_limit_minutes", &TrainConfig::time_limit_minutes, "end the run normally (validate, save) after this many minutes of this process; 0 = no limit"),
       Bind("train.learning_rate", &TrainConfig::learning_rate, "Adam learning rate"),
       Bind("train.scheduler_step_epochs", &TrainConfig::scheduler_step_epochs, "multiply the learning rate by scheduler_gamma every this many epochs"),
       Bind("train.scheduler_gamma", &TrainConfig::scheduler_gamma, "learning-rate decay factor"),
@@ -57,6 +58,7 @@ const std::vector<Binding>& Bindings() {
       Bind("train.device", &TrainConfig::device, "cpu | cuda | cuda:N"),
       Bind("train.num_workers", &TrainConfig::num_workers, "data-loading threads"),
       Bind("train.prefetch_batches", &TrainConfig::prefetch_batches, "batches prepared ahead of the training step"),
+      Bind("train.channels_last", &TrainConfig::channels_last, "keep weights and activations channels-last (NHWC)"),
       Bind("loss.num_scales", &TrainConfig::num_scales, "decoder scales in the loss (1-4)"),
       Bind("loss.automask", &TrainConfig::automask, "auto-masking of static pixels (identity reprojection)"),
       Bind("loss.smoothness_weight", &TrainConfig::smoothness_weight, "edge-aware smoothness weight (divided by 2^scale)"),
@@ -252,6 +254,7 @@ Status ValidateConfig(const TrainConfig& c) {
     return bad("train.max_steps, output.checkpoint_every_steps, train.threads must be >= 0 and output.log_every_steps >= 1");
   }
   if (c.num_scales < 1 || c.num_scales > 4) return bad("loss.num_scales must be 1 to 4");
+  if (c.time_limit_minutes < 0) return bad("train.time_limit_minutes must be >= 0");
   if (!(c.learning_rate > 0) || c.scheduler_step_epochs < 1) return bad("train.learning_rate must be > 0 and scheduler_step_epochs >= 1");
   if (!(c.min_depth > 0) || !(c.max_depth > c.min_depth)) return bad("need 0 < model.min_depth < model.max_depth");
   static const std::set<std::string> metrics = {"abs_rel", "sq_rel", "rmse", "rmse_log", "a1", "a2", "a3"};

@@ -45,6 +45,7 @@ struct TrainConfig {
   int batch_size = 12;
   int epochs = 20;
   int64_t max_steps = 0;  // stop after this many steps in total; 0 = run all epochs
+  double time_limit_minutes = 0;  // end the run (validate, save) after this wall time; 0 = none
   double learning_rate = 1e-4;
   int scheduler_step_epochs = 15;
   double scheduler_gamma = 0.1;
@@ -53,6 +54,7 @@ struct TrainConfig {
   std::string device = "cpu";
   int num_workers = 2;
   int prefetch_batches = 4;
+  bool channels_last = false;  // NHWC weights and activations (oneDNN's fast layout on CPU)
 
   // loss.*
   int num_scales = 4;

@@ -8,9 +8,9 @@ namespace scat::train {
 
 SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
                                            const Batch& batch, const std::vector<int>& frame_ids,
-                                           const loss::MonodepthLossOptions& options) {
+                                           const loss::MonodepthLossOptions& options, torch::MemoryFormat format) {
   SelfSupervisedOutput out;
-  auto target_in = inputs.select(1, 0);
+  auto target_in = inputs.select(1, 0).contiguous(format);
   out.disparities = depth->forward(target_in);
   loss::LossInputs in;
   in.target = batch.frames.select(1, 0);
@@ -18,7 +18,7 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
   in.K = batch.K;
   in.inv_K = batch.inv_K;
   for (size_t i = 1; i < frame_ids.size(); ++i) {
-    auto source_in = inputs.select(1, static_cast<int64_t>(i));
+    auto source_in = inputs.select(1, static_cast<int64_t>(i)).contiguous(format);
     const bool earlier = frame_ids[i] < 0;
     auto p = earlier ? pose->forward(source_in, target_in) : pose->forward(target_in, source_in);
     out.transforms.push_back(TransformFromParameters(p.axisangle, p.translation, /*invert=*/earlier));
@@ -28,6 +28,13 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
   in.disparities = out.disparities;
   out.loss = loss::MonodepthLoss(in, options);
   return out;
+}
+
+void ToChannelsLast(torch::nn::Module& module) {
+  torch::NoGradGuard no_grad;
+  for (auto& p : module.parameters()) {
+    if (p.dim() == 4) p.set_data(p.contiguous(torch::MemoryFormat::ChannelsLast));
+  }
 }
 
 }  // namespace scat::train

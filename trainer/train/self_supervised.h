@@ -26,9 +26,14 @@ struct SelfSupervisedOutput {
   std::vector<torch::Tensor> transforms;  // per source, (B, 4, 4)
 };
 
-// inputs: (B, F, 3, H, W) on the networks' device; frame_ids[0] == 0.
+// inputs: (B, F, 3, H, W) on the networks' device; frame_ids[0] == 0. The network inputs
+// are made `format`-contiguous (ChannelsLast for NHWC networks).
 SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
                                            const Batch& batch, const std::vector<int>& frame_ids,
-                                           const loss::MonodepthLossOptions& options);
+                                           const loss::MonodepthLossOptions& options,
+                                           torch::MemoryFormat format = torch::MemoryFormat::Contiguous);
+
+// Makes every 4-D parameter and buffer of `module` channels-last (in place).
+void ToChannelsLast(torch::nn::Module& module);
 
 }  // namespace scat::train

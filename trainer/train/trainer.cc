@@ -192,7 +192,13 @@ Checkpoint Trainer::Snapshot() const {
   return c;
 }
 
-Status Trainer::SaveLast() { return WriteCheckpoint(Path("last.ckpt"), Snapshot()); }
+Status Trainer::SaveLast() {
+  if (saved_step_ == global_step_ && saved_epoch_ == epoch_) return Status::Ok();  // already on disk
+  RETURN_IF_ERROR(WriteCheckpoint(Path("last.ckpt"), Snapshot()));
+  saved_step_ = global_step_;
+  saved_epoch_ = epoch_;
+  return Status::Ok();
+}
 
 StatusOr<TrainConfig> Trainer::ResumeConfig(const std::string& dir, const std::vector<std::string>& overrides) {
   ASSIGN_OR_RETURN(auto meta, ReadCheckpointMetadata((fs::path(dir) / "last.ckpt").string()));
@@ -294,8 +300,8 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
       meta.training_mode = config_.mode;
       meta.hyperparameters = {{"config", ConfigToJson(config_)}};
       meta.data = {{"root", config_.data_root}, {"train_split", config_.train_split}, {"train_samples", train_->size()}};
-      meta.evaluation = {{"validation", {{"step", global_step_}, {"gt", eval::GtSourceName(val_gt_)}, {"images", val_entries_.size()},
-                                         {"errors", eval::ErrorsToJson(*errors)}}}};
+      meta.evaluation["validation"] = {{"step", global_step_}, {"gt", eval::GtSourceName(val_gt_)}, {"images", val_entries_.size()},
+                                         {"errors", eval::ErrorsToJson(*errors)}};
       Checkpoint c = CheckpointFromModel(meta, depth_, pose_);
       c.tensors = Detached(c.tensors);
       RETURN_IF_ERROR(WriteCheckpoint(Path("best.ckpt"), c));
@@ -368,7 +374,10 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
         done = true;
         break;
       }
-      if (last_step) {
+      if (last_step || (config_.time_limit_minutes > 0 &&
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count() >
+                            60.0 * config_.time_limit_minutes)) {
+        if (!last_step) spdlog::info("time limit of {} min reached at step {}", config_.time_limit_minutes, global_step_);
         done = true;
         break;
       }

@@ -88,6 +88,8 @@ class Trainer {
   int64_t epoch_ = 0, batch_ = 0, global_step_ = 0;
   std::optional<double> best_;
   int64_t resumed_from_step_ = -1;
+  // Position of the last.ckpt on disk (skips rewriting an identical file).
+  int64_t saved_step_ = -1, saved_epoch_ = -1;
 };
 
 }  // namespace scat::train

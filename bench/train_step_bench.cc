@@ -1,0 +1,149 @@
+// bench-train-step: training throughput of the baseline step (Monodepth2 losses, R18 depth +
+// R18 pose, frames [0, −1, +1], 4 scales, auto-masking, Adam), on a TinyCity set rendered at
+// the training size into a temp folder and read through the real data loader.
+//
+//   bench-train-step [--sizes 320x96,640x192] [--batch 4] [--steps 6] [--warmup 2]
+//                    [--threads 0] [--workers 2] [--layouts nchw,channels_last]
+//
+// Per size and memory layout: images/s and the share of wall time in data waiting, forward,
+// backward and optimiser. The baseline measured in the same run is the NCHW layout; the
+// reference Python trainer's numbers on this machine (REFERENCE §6: 2.73 images/s at 320x96,
+// 0.95 at 640x192, batch 4, 2 threads) are printed for the ≥2x target. The machine is shared:
+// CPU seconds are shown next to wall time.
+#include <CLI/CLI.hpp>
+#include <sys/resource.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/synth/dataset_writer.h"
+#include "core/kitti/split.h"
+#include "trainer/data/loader.h"
+#include "trainer/train/mode.h"
+
+using namespace scat;
+using namespace scat::train;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double CpuSeconds() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+double Reference(int w) { return w == 320 ? 2.73 : w == 640 ? 0.95 : 0.0; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench-train-step: training throughput of the baseline step"};
+  std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"};
+  int batch = 4, steps = 6, warmup = 2, threads = 0, workers = 2;
+  app.add_option("--sizes", sizes, "training sizes WxH")->delimiter(',')->capture_default_str();
+  app.add_option("--layouts", layouts, "nchw, channels_last")->delimiter(',')->capture_default_str();
+  app.add_option("--batch", batch, "batch size")->capture_default_str();
+  app.add_option("--steps", steps, "timed steps per case")->capture_default_str();
+  app.add_option("--warmup", warmup, "untimed steps first")->capture_default_str();
+  app.add_option("--threads", threads, "intra-op threads (0 = LibTorch default)")->capture_default_str();
+  app.add_option("--workers", workers, "data-loading threads")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (threads > 0) torch::set_num_threads(threads);
+  std::printf("threads %d, batch %d, %d timed steps after %d warm-up\n", torch::get_num_threads(), batch, steps, warmup);
+  std::printf("%-8s %-14s %9s %8s %6s %6s %6s %6s %9s %9s\n", "size", "layout", "img/s", "cpu_s", "data", "fwd", "bwd", "optim",
+              "vs_nchw", "vs_python");
+
+  for (const auto& size : sizes) {
+    int w = 0, h = 0;
+    if (std::sscanf(size.c_str(), "%dx%d", &w, &h) != 2) {
+      std::fprintf(stderr, "bad size %s\n", size.c_str());
+      return 2;
+    }
+    const std::string dir = (std::filesystem::temp_directory_path() / ("bench_train_" + size)).string();
+    synth::TinyCityOptions so;
+    so.output = dir;
+    so.sequences = 2;
+    so.frames = batch * (steps + warmup) / 2 + 4;
+    so.scene.width = w;
+    so.scene.height = h;
+    so.test_fraction = 0;
+    so.val_fraction = 0;
+    if (auto s = synth::WriteTinyCity(so); !s.ok()) {
+      std::fprintf(stderr, "%s\n", s.status().ToString().c_str());
+      return 1;
+    }
+    std::vector<kitti::SplitEntry> entries;
+    for (int d = 1; d <= 2; ++d)
+      for (int f = 1; f + 1 < so.frames; ++f) entries.push_back({"2000_01_01/2000_01_01_drive_000" + std::to_string(d) + "_sync", f, 'l'});
+    auto samples = KittiSamples(dir, entries, DefaultFrameIds());
+    if (!samples.ok()) {
+      std::fprintf(stderr, "%s\n", samples.status().ToString().c_str());
+      return 1;
+    }
+    DatasetOptions dopt;
+    dopt.width = w;
+    dopt.height = h;
+    auto ds = std::make_shared<MonoDataset>(*samples, dopt);
+    double nchw_rate = 0;
+    for (const auto& layout : layouts) {
+      TrainConfig c;
+      c.width = w;
+      c.height = h;
+      c.batch_size = batch;
+      c.channels_last = layout == "channels_last";
+      Architecture arch;
+      arch.width = w;
+      arch.height = h;
+      torch::manual_seed(0);
+      ModeContext ctx;
+      ctx.depth = DepthNet(arch);
+      ctx.pose = PoseNet(18);
+      ctx.config = c;
+      ctx.frame_ids = DefaultFrameIds();
+      auto mode = MakeTrainingMode(ctx);
+      if (!mode.ok()) {
+        std::fprintf(stderr, "%s\n", mode.status().ToString().c_str());
+        return 1;
+      }
+      LoaderOptions lo;
+      lo.batch_size = batch;
+      lo.num_workers = workers;
+      DataLoader loader(ds, lo);
+      loader.StartEpoch(0);
+      double wait = 0, fwd = 0, bwd = 0, opt = 0, cpu0 = 0;
+      Clock::time_point t0;
+      for (int i = 0; i < warmup + steps; ++i) {
+        if (i == warmup) {
+          t0 = Clock::now();
+          cpu0 = CpuSeconds();
+          wait = fwd = bwd = opt = 0;
+        }
+        double wt = 0;
+        auto b = loader.Next(&wt);
+        if (!b || !b->ok()) {
+          std::fprintf(stderr, "data: %s\n", b ? b->status().ToString().c_str() : "ran out of batches");
+          return 1;
+        }
+        auto st = (*mode)->Step(b->value());
+        if (!st.ok()) {
+          std::fprintf(stderr, "%s\n", st.status().ToString().c_str());
+          return 1;
+        }
+        wait += wt;
+        fwd += st->forward_s;
+        bwd += st->backward_s;
+        opt += st->optimizer_s;
+      }
+      const double wall = Seconds(t0), cpu = CpuSeconds() - cpu0;
+      const double rate = steps * batch / wall;
+      if (layout == "nchw") nchw_rate = rate;
+      std::printf("%-8s %-14s %9.2f %8.1f %5.0f%% %5.0f%% %5.0f%% %5.0f%% %9.2f %9.2f\n", size.c_str(), layout.c_str(), rate, cpu,
+                  100 * wait / wall, 100 * fwd / wall, 100 * bwd / wall, 100 * opt / wall,
+                  nchw_rate > 0 ? rate / nchw_rate : 0.0, Reference(w) > 0 ? rate / Reference(w) : 0.0);
+      std::fflush(stdout);
+    }
+    std::filesystem::remove_all(dir);
+  }
+  return 0;
+}

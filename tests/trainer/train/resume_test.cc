@@ -1,0 +1,161 @@
+// A run killed with SIGKILL (or stopped with SIGINT) and resumed ends with exactly the weights
+// and optimiser state of an uninterrupted run. Real scat-train processes on a tiny TinyCity
+// set, one thread each.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <torch/torch.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "core/checkpoint/checkpoint.h"
+#include "core/io/file.h"
+#include "tests/test_util.h"
+#include "trainer/train/progress.h"
+
+namespace scat::train {
+namespace {
+namespace fs = std::filesystem;
+
+std::string Bin(const std::string& name) { return testing::BinDir() + "/" + name; }
+
+class ResumeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir();
+    auto r = testing::Exec(Bin("scat-synth") + " --output " + (*dir_ / "data") +
+                           " --sequences 2 --frames 8 --width 64 --height 64 --seed 3 --test-fraction 0 --val-fraction 0");
+    ASSERT_EQ(r.code, 0) << r.output;
+    // Frames 1..6 of both drives: 12 samples with both neighbours.
+    std::string split;
+    for (int d = 1; d <= 2; ++d)
+      for (int f = 1; f <= 6; ++f) split += "2000_01_01/2000_01_01_drive_000" + std::to_string(d) + "_sync " + std::to_string(f) + " l\n";
+    ASSERT_TRUE(WriteFileAtomic(*dir_ / "train.txt", split).ok());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+
+  // 12 samples, batch 2: 6 steps per epoch, so 10 steps cross an epoch boundary.
+  static std::string Args(const std::string& out) {
+    return " --data " + (*dir_ / "data") + " --output " + out +
+           " --set data.train_split=" + (*dir_ / "train.txt") +
+           " --set model.width=64 --set model.height=64 --set train.batch_size=2 --set train.epochs=5"
+           " --set train.max_steps=10 --set output.checkpoint_every_steps=4 --set train.threads=1"
+           " --set train.num_workers=1 --set data.val_split=none --set output.plot=false --set output.log_every_steps=1";
+  }
+
+  // Starts scat-train in the background; returns its pid.
+  static pid_t Spawn(const std::string& args) {
+    const std::string cmd = "exec " + Bin("scat-train") + args + " >/dev/null 2>&1";
+    pid_t pid = fork();
+    if (pid == 0) {
+      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    return pid;
+  }
+
+  static bool WaitForFile(const std::string& path, double seconds) {
+    auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      if (fs::exists(path)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
+  static int64_t StepOf(const std::string& ckpt) {
+    auto meta = ReadCheckpointMetadata(ckpt);
+    return meta.ok() ? meta->hyperparameters["resume"]["global_step"].get<int64_t>() : -1;
+  }
+
+  static void ExpectSameState(const std::string& a_path, const std::string& b_path) {
+    auto a = ReadCheckpoint(a_path);
+    auto b = ReadCheckpoint(b_path);
+    ASSERT_TRUE(a.ok()) << a.status();
+    ASSERT_TRUE(b.ok()) << b.status();
+    ASSERT_EQ(a->tensors.size(), b->tensors.size());
+    int compared = 0;
+    for (size_t i = 0; i < a->tensors.size(); ++i) {
+      ASSERT_EQ(a->tensors[i].first, b->tensors[i].first);
+      if (a->tensors[i].first == "train.rng_state") continue;  // also restored, not compared
+      EXPECT_TRUE(torch::equal(a->tensors[i].second, b->tensors[i].second)) << a->tensors[i].first;
+      ++compared;
+    }
+    EXPECT_GT(compared, 400);  // depth, pose and Adam moments
+    EXPECT_EQ(a->metadata.hyperparameters["resume"], b->metadata.hyperparameters["resume"]);
+  }
+
+  static testing::TempDir* dir_;
+};
+testing::TempDir* ResumeTest::dir_ = nullptr;
+
+TEST_F(ResumeTest, KilledAndResumedEqualsUninterrupted) {
+  const std::string a = *dir_ / "a", b = *dir_ / "b", c = *dir_ / "c";
+  auto full = testing::Exec(Bin("scat-train") + Args(a));
+  ASSERT_EQ(full.code, 0) << full.output;
+  EXPECT_EQ(StepOf(a + "/last.ckpt"), 10);
+
+  // SIGKILL as soon as the first periodic checkpoint (step 4) is there.
+  pid_t pid = Spawn(Args(b));
+  ASSERT_TRUE(WaitForFile(b + "/last.ckpt", 300)) << "no checkpoint appeared";
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  const int64_t killed_at = StepOf(b + "/last.ckpt");
+  EXPECT_GE(killed_at, 4);
+  EXPECT_LT(killed_at, 10);
+  auto resumed = testing::Exec(Bin("scat-train") + " --resume --output " + b);
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  ExpectSameState(a + "/last.ckpt", b + "/last.ckpt");
+  // The log reads as one run: steps 1..10 once each.
+  auto log = ReadJsonl(b + "/log.jsonl");
+  ASSERT_TRUE(log.ok());
+  std::vector<int64_t> steps;
+  for (const auto& r : *log) {
+    if (r.contains("loss")) steps.push_back(r["step"].get<int64_t>());
+  }
+  ASSERT_EQ(steps.size(), 10u);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(steps[i], i + 1);
+
+  // SIGINT: saves where it is and exits 130; resuming again ends in the same place.
+  pid = Spawn(Args(c));
+  ASSERT_TRUE(WaitForFile(c + "/log.jsonl", 300));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(pid, SIGINT);
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 130) {
+    EXPECT_LT(StepOf(c + "/last.ckpt"), 10);
+    auto again = testing::Exec(Bin("scat-train") + " --resume --output " + c);
+    ASSERT_EQ(again.code, 0) << again.output;
+  } else {
+    EXPECT_EQ(WEXITSTATUS(status), 0);  // it had already finished
+  }
+  ExpectSameState(a + "/last.ckpt", c + "/last.ckpt");
+}
+
+TEST_F(ResumeTest, AFreshRunRefusesAnOccupiedFolderAndATruncatedCheckpointIsRefused) {
+  const std::string d = *dir_ / "d";
+  auto first = testing::Exec(Bin("scat-train") + Args(d) + " --set train.max_steps=1");
+  ASSERT_EQ(first.code, 0) << first.output;
+  auto again = testing::Exec(Bin("scat-train") + Args(d) + " --set train.max_steps=1");
+  EXPECT_EQ(again.code, 1);
+  EXPECT_NE(again.output.find("already holds a run"), std::string::npos) << again.output;
+  // Truncate last.ckpt: resuming says DATA_LOSS and leaves the file as it was.
+  const auto size = fs::file_size(d + "/last.ckpt");
+  fs::resize_file(d + "/last.ckpt", size / 2);
+  auto broken = testing::Exec(Bin("scat-train") + " --resume --output " + d);
+  EXPECT_EQ(broken.code, 2);
+  EXPECT_NE(broken.output.find("DATA_LOSS"), std::string::npos) << broken.output;
+  EXPECT_EQ(fs::file_size(d + "/last.ckpt"), size / 2);
+}
+
+}  // namespace
+}  // namespace scat::train
