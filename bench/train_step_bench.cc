@@ -20,6 +20,7 @@
 
 #include "core/synth/dataset_writer.h"
 #include "core/kitti/split.h"
+#include "core/util/threads.h"
 #include "trainer/data/loader.h"
 #include "trainer/train/mode.h"
 
@@ -46,10 +47,10 @@ int main(int argc, char** argv) {
   app.add_option("--batch", batch, "batch size")->capture_default_str();
   app.add_option("--steps", steps, "timed steps per case")->capture_default_str();
   app.add_option("--warmup", warmup, "untimed steps first")->capture_default_str();
-  app.add_option("--threads", threads, "intra-op threads (0 = LibTorch default)")->capture_default_str();
+  app.add_option("--threads", threads, "intra-op threads (0 = every core)")->capture_default_str();
   app.add_option("--workers", workers, "data-loading threads")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  if (threads > 0) torch::set_num_threads(threads);
+  ConfigureTorchThreads(threads);
   std::printf("threads %d, batch %d, %d timed steps after %d warm-up\n", torch::get_num_threads(), batch, steps, warmup);
   std::printf("%-8s %-14s %9s %8s %6s %6s %6s %6s %9s %9s\n", "size", "layout", "img/s", "cpu_s", "data", "fwd", "bwd", "optim",
               "vs_nchw", "vs_python");

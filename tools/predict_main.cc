@@ -17,6 +17,7 @@
 #include "core/io/file.h"
 #include "core/io/image.h"
 #include "core/io/npy.h"
+#include "core/util/threads.h"
 
 namespace fs = std::filesystem;
 using namespace scat;
@@ -54,9 +55,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"npy", "png16", "color"}))
       ->capture_default_str();
   app.add_option("--device", device, "cpu, cuda or cuda:N")->capture_default_str();
-  app.add_option("--threads", threads, "intra-op threads (0 = LibTorch default)")->capture_default_str();
+  app.add_option("--threads", threads, "intra-op threads (0 = OMP_NUM_THREADS or every core)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  if (threads > 0) torch::set_num_threads(threads);
+  ConfigureTorchThreads(threads);
 
   std::vector<fs::path> inputs;
   std::error_code ec;

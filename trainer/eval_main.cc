@@ -27,6 +27,7 @@
 #include "core/io/file.h"
 #include "core/kitti/split.h"
 #include "trainer/eval/evaluation_store.h"
+#include "core/util/threads.h"
 #include "trainer/eval/evaluator.h"
 #include "trainer/eval/ground_truth.h"
 #include "trainer/eval/robustness_eval.h"
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
   app.add_option("--frost-textures", frost_dir, "official frost texture files for on-the-fly frost")
       ->needs(corr_opt);
   CLI11_PARSE(app, argc, argv);
+  ConfigureTorchThreads();
   if (model.empty() && baseline.empty()) {
     spdlog::error("give --model M.ckpt or --baseline median");
     return kBadArguments;

@@ -54,7 +54,7 @@ const std::vector<Binding>& Bindings() {
       Bind("train.scheduler_step_epochs", &TrainConfig::scheduler_step_epochs, "multiply the learning rate by scheduler_gamma every this many epochs"),
       Bind("train.scheduler_gamma", &TrainConfig::scheduler_gamma, "learning-rate decay factor"),
       Bind("train.seed", &TrainConfig::seed, "seed of initialisation, shuffling, augmentation and noise"),
-      Bind("train.threads", &TrainConfig::threads, "LibTorch intra-op threads; 0 = its default"),
+      Bind("train.threads", &TrainConfig::threads, "LibTorch intra-op threads; 0 = OMP_NUM_THREADS or every core"),
       Bind("train.device", &TrainConfig::device, "cpu | cuda | cuda:N"),
       Bind("train.num_workers", &TrainConfig::num_workers, "data-loading threads"),
       Bind("train.prefetch_batches", &TrainConfig::prefetch_batches, "batches prepared ahead of the training step"),

@@ -50,7 +50,7 @@ struct TrainConfig {
   int scheduler_step_epochs = 15;
   double scheduler_gamma = 0.1;
   int64_t seed = 0;
-  int threads = 0;  // intra-op threads; 0 = LibTorch's default
+  int threads = 0;  // intra-op threads; 0 = OMP_NUM_THREADS or every core
   std::string device = "cpu";
   int num_workers = 2;
   int prefetch_batches = 4;

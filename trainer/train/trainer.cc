@@ -15,6 +15,7 @@
 #include "core/estimator/depth_model.h"
 #include "core/io/file.h"
 #include "core/kitti/split.h"
+#include "core/util/threads.h"
 
 namespace scat::train {
 namespace fs = std::filesystem;
@@ -87,7 +88,8 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   t->config_ = config;
   ASSIGN_OR_RETURN(t->frame_ids_, ParseFrameIds(config.frame_ids));
   ASSIGN_OR_RETURN(t->device_, ParseDevice(config.device));
-  if (config.threads > 0) torch::set_num_threads(config.threads);
+  const int threads = ConfigureTorchThreads(config.threads);
+  spdlog::info("LibTorch intra-op threads: {}", threads);
   torch::manual_seed(static_cast<uint64_t>(config.seed));
 
   // Samples.
