@@ -15,23 +15,15 @@
 
 #include <thread>
 
+#include "bench/bench_clock.h"
 #include "core/io/depth_png.h"
 #include "core/io/image.h"
 #include "core/synth/renderer.h"
 
 using namespace scat;
-using Clock = std::chrono::steady_clock;
-
-namespace {
-double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-// CPU seconds this process has used (all threads): unlike wall time, it does not count the
-// time other users' jobs hold the shared cores.
-double CpuSeconds() {
-  rusage u;
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-}  // namespace
+using scat::bench::Clock;
+using scat::bench::CpuSeconds;
+using scat::bench::Seconds;
 
 int main(int argc, char** argv) {
   CLI::App app{"bench-synth: TinyCity rendering speed"};

@@ -12,12 +12,14 @@
 // CPU seconds are shown next to wall time.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
+#include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 
+#include "bench/bench_clock.h"
 #include "core/synth/dataset_writer.h"
 #include "core/kitti/split.h"
 #include "core/util/threads.h"
@@ -26,15 +28,11 @@
 
 using namespace scat;
 using namespace scat::train;
-using Clock = std::chrono::steady_clock;
+using scat::bench::Clock;
+using scat::bench::CpuSeconds;
+using scat::bench::Seconds;
 
 namespace {
-double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-double CpuSeconds() {
-  rusage u;
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
 double Reference(int w) { return w == 320 ? 2.73 : w == 640 ? 0.95 : 0.0; }
 }  // namespace
 
@@ -42,6 +40,7 @@ int main(int argc, char** argv) {
   CLI::App app{"bench-train-step: training throughput of the baseline step"};
   std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"};
   int batch = 4, steps = 6, warmup = 2, threads = 0, workers = 2;
+  std::string profile;
   app.add_option("--sizes", sizes, "training sizes WxH")->delimiter(',')->capture_default_str();
   app.add_option("--layouts", layouts, "nchw, channels_last")->delimiter(',')->capture_default_str();
   app.add_option("--batch", batch, "batch size")->capture_default_str();
@@ -49,6 +48,7 @@ int main(int argc, char** argv) {
   app.add_option("--warmup", warmup, "untimed steps first")->capture_default_str();
   app.add_option("--threads", threads, "intra-op threads (0 = every core)")->capture_default_str();
   app.add_option("--workers", workers, "data-loading threads")->capture_default_str();
+  app.add_option("--profile", profile, "write a chrome://tracing JSON of the last timed step of the last case");
   CLI11_PARSE(app, argc, argv);
   ConfigureTorchThreads(threads);
   std::printf("threads %d, batch %d, %d timed steps after %d warm-up\n", torch::get_num_threads(), batch, steps, warmup);
@@ -126,7 +126,10 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "data: %s\n", b ? b->status().ToString().c_str() : "ran out of batches");
           return 1;
         }
+        std::unique_ptr<torch::autograd::profiler::RecordProfile> prof;
+        if (!profile.empty() && i == warmup + steps - 1) prof = std::make_unique<torch::autograd::profiler::RecordProfile>(profile);
         auto st = (*mode)->Step(b->value());
+        prof.reset();
         if (!st.ok()) {
           std::fprintf(stderr, "%s\n", st.status().ToString().c_str());
           return 1;

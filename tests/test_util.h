@@ -38,10 +38,12 @@ struct ProcResult {
   std::string output;  // stdout + stderr
 };
 
-// Runs a shell command line and collects its output.
-inline ProcResult Exec(const std::string& cmd) {
+// Runs a shell command line and collects its output (stdout + stderr, or only stderr when
+// stdout goes to `stdout_file`).
+inline ProcResult Exec(const std::string& cmd, const std::string& stdout_file = "") {
   ProcResult r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  const std::string full = stdout_file.empty() ? cmd + " 2>&1" : cmd + " 2>&1 >" + stdout_file;
+  FILE* p = ::popen(full.c_str(), "r");
   if (!p) return r;
   char buf[4096];
   size_t n;

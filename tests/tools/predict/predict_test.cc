@@ -19,22 +19,8 @@ namespace fs = std::filesystem;
 using testing::BinDir;
 using testing::TempDir;
 
-struct ProcResult {
-  int code;
-  std::string output;  // stdout + stderr
-};
-
-ProcResult Exec(const std::string& cmd) {
-  ProcResult r{-1, ""};
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using testing::Exec;
+using testing::ProcResult;
 
 std::string Bin(const std::string& name) { return BinDir() + "/" + name; }
 std::string KittiFrame() {

@@ -21,23 +21,8 @@ namespace {
 using scat::testing::BinDir;
 using scat::testing::TempDir;
 
-struct ProcResult {
-  int code;
-  std::string output;  // stdout + stderr
-};
-
-ProcResult Exec(const std::string& cmd, const std::string& stdout_file = "") {
-  ProcResult r{-1, ""};
-  const std::string full = stdout_file.empty() ? cmd + " 2>&1" : cmd + " 2>&1 >" + stdout_file;
-  FILE* p = ::popen(full.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using scat::testing::Exec;
+using scat::testing::ProcResult;
 
 std::string Bin(const std::string& name) { return BinDir() + "/" + name; }
 

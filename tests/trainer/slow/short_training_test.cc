@@ -1,0 +1,56 @@
+// A short self-supervised training on TinyCity (a few minutes on 2 cores, 192x64) lowers the
+// test-split abs_rel clearly below the untrained network's (which scores like the "median
+// depth everywhere" baseline). Labelled `slow`: SCAT_TEST_LABELS=slow scripts/test.sh.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/io/file.h"
+#include "tests/test_util.h"
+
+namespace scat {
+namespace {
+
+std::string Bin(const std::string& name) { return testing::BinDir() + "/" + name; }
+
+double AbsRel(const std::string& json_path) {
+  auto text = ReadFile(json_path);
+  EXPECT_TRUE(text.ok()) << json_path;
+  if (!text.ok()) return -1;
+  auto j = nlohmann::json::parse(*text);
+  // scat-eval's JSON: the mean errors of the model under "errors" (or at the top level).
+  const auto& e = j.contains("errors") ? j["errors"] : j;
+  return e.at("abs_rel").get<double>();
+}
+
+TEST(ShortTrainingTest, TinyCityAbsRelDropsClearlyBelowTheUntrainedNetwork) {
+  testing::TempDir dir;
+  const std::string data = dir / "tinycity";
+  auto synth = testing::Exec(Bin("scat-synth") + " --output " + data +
+                             " --sequences 8 --frames 40 --width 192 --height 64 --seed 11");
+  ASSERT_EQ(synth.code, 0) << synth.output;
+  const std::string split = data + "/splits/test_files.txt";
+
+  auto init = testing::Exec(Bin("scat-init-model") + " --output " + (dir / "untrained.ckpt") +
+                            " --width 192 --height 64 --seed 0");
+  ASSERT_EQ(init.code, 0) << init.output;
+  auto e0 = testing::Exec(Bin("scat-eval") + " --model " + (dir / "untrained.ckpt") + " --data " + data + " --split " +
+                          split + " --gt annotated --json " + (dir / "untrained.json"));
+  ASSERT_EQ(e0.code, 0) << e0.output;
+
+  auto train = testing::Exec(Bin("scat-train") + " --data " + data + " --output " + (dir / "run") +
+                             " --set model.width=192 --set model.height=64 --set train.batch_size=4"
+                             " --set train.max_steps=600 --set train.epochs=100 --set data.val_split=none"
+                             " --set output.log_every_steps=50 --set train.seed=1");
+  ASSERT_EQ(train.code, 0) << train.output;
+  auto e1 = testing::Exec(Bin("scat-eval") + " --model " + (dir / "run/last.ckpt") + " --data " + data + " --split " +
+                          split + " --gt annotated --json " + (dir / "trained.json"));
+  ASSERT_EQ(e1.code, 0) << e1.output;
+
+  const double before = AbsRel(dir / "untrained.json"), after = AbsRel(dir / "trained.json");
+  std::printf("TinyCity test abs_rel: untrained %.4f, after 600 steps %.4f\n", before, after);
+  EXPECT_GT(before, 0.0);
+  EXPECT_LT(after, 0.8 * before);
+}
+
+}  // namespace
+}  // namespace scat
