@@ -7,12 +7,16 @@
 //                        [--severities 1,3,5]            prints the robustness table
 //   scat-client bench    --server HOST:PORT (--input IMG | --synthetic 640x192) --concurrency N
 //                        (--seconds T | --requests K)    throughput and p50/p90/p99 latency
+//   scat-client stream   --server HOST:PORT --input DIR [--output DIR] [--repeat N]
+//                        a folder of frames as one stream: fps and latency
 //   scat-client reload   --server HOST:PORT [--checkpoint NAME]
+//   (--token-file FILE sends the server's bearer token)
 //
 // Errors print the gRPC status name and message and exit 1 (2 for bad arguments).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -256,6 +260,86 @@ int Bench(const DepthClient& c, const std::string& input, const std::string& syn
   return n > 0 ? 0 : 1;
 }
 
+
+int Stream(const DepthClient& c, const std::string& input, const std::string& output, int repeat) {
+  std::vector<fs::path> files;
+  if (fs::is_directory(input)) {
+    for (const auto& e : fs::directory_iterator(input))
+      if (e.is_regular_file() && IsImage(e.path())) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+  } else {
+    files.push_back(input);
+  }
+  std::vector<std::string> frames(files.size());
+  for (size_t i = 0; i < files.size(); ++i)
+    if (!ReadFileBytes(files[i].string(), &frames[i])) {
+      std::fprintf(stderr, "scat-client: cannot read %s\n", files[i].c_str());
+      return 2;
+    }
+  if (frames.empty()) {
+    std::fprintf(stderr, "scat-client: no images in %s\n", input.c_str());
+    return 2;
+  }
+  if (!output.empty()) {
+    std::error_code ec;
+    fs::create_directories(output, ec);
+  }
+  using Clock = std::chrono::steady_clock;
+  const size_t total = frames.size() * static_cast<size_t>(std::max(1, repeat));
+  std::vector<Clock::time_point> sent(total);
+  std::mutex mu;
+  grpc::ClientContext ctx;  // no deadline: a stream lasts as long as the feed
+  if (!c.options().bearer_token.empty()) ctx.AddMetadata("authorization", "Bearer " + c.options().bearer_token);
+  auto stream = c.stub().EstimateStream(&ctx);
+  const auto start = Clock::now();
+  std::thread writer([&] {
+    for (size_t i = 0; i < total; ++i) {
+      pb::EstimateRequest req;
+      req.mutable_image()->set_encoded(frames[i % frames.size()]);
+      req.mutable_options()->set_output_format(pb::OUTPUT_FORMAT_PNG16);
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        sent[i] = Clock::now();
+      }
+      if (!stream->Write(req)) break;
+    }
+    stream->WritesDone();
+  });
+  std::vector<double> latencies;
+  int errors = 0;
+  pb::StreamResponse r;
+  while (stream->Read(&r)) {
+    const auto now = Clock::now();
+    const size_t i = r.sequence();
+    if (i < total) {
+      std::lock_guard<std::mutex> lock(mu);
+      latencies.push_back(std::chrono::duration<double>(now - sent[i]).count());
+    }
+    if (r.error_code() != 0) {
+      ++errors;
+      std::fprintf(stderr, "frame %zu: %s: %s\n", i, StatusCodeName(static_cast<grpc::StatusCode>(r.error_code())),
+                   r.error_message().c_str());
+      continue;
+    }
+    if (!output.empty() && i < frames.size()) {
+      const std::string out = (fs::path(output) / (files[i].stem().string() + "_depth.png")).string();
+      if (!WriteFileAtomic(out, r.response().depth())) ++errors;
+    }
+  }
+  writer.join();
+  grpc::Status s = stream->Finish();
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  if (!s.ok()) return Fail("EstimateStream", s);
+  std::sort(latencies.begin(), latencies.end());
+  auto pct = [&](double p) {
+    return latencies.empty() ? 0.0 : 1000 * latencies[std::min(latencies.size() - 1, static_cast<size_t>(p * (latencies.size() - 1) + 0.5))];
+  };
+  std::printf("stream: %zu frames in %.2f s, %.2f frames/s, %d errors\n", latencies.size(), elapsed,
+              latencies.size() / elapsed, errors);
+  std::printf("latency ms (send to response): p50 %.2f  p90 %.2f  p99 %.2f\n", pct(0.5), pct(0.9), pct(0.99));
+  return errors == 0 && latencies.size() == total ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -265,6 +349,8 @@ int main(int argc, char** argv) {
   ClientOptions opts;
   app.add_option("--server", opts.server, "host:port of scat-serve")->capture_default_str();
   app.add_option("--timeout", opts.timeout_seconds, "deadline of each call, seconds")->capture_default_str();
+  std::string token_file;
+  app.add_option("--token-file", token_file, "file with the server's bearer token");
 
   auto* health = app.add_subcommand("health", "exit 0 only when the server is ready");
   auto* info = app.add_subcommand("info", "print the model's metadata");
@@ -298,6 +384,12 @@ int main(int argc, char** argv) {
   bench->add_option("--seconds", seconds, "stop after this long")->capture_default_str();
   bench->add_option("--requests", requests, "stop after this many calls (0 = no limit)")->capture_default_str();
 
+  auto* stream = app.add_subcommand("stream", "a folder of frames as one EstimateStream: fps and latency");
+  int repeat = 1;
+  stream->add_option("--input", input, "image or folder (frames in name order)")->required();
+  stream->add_option("--output", output, "write <name>_depth.png here (first pass only)");
+  stream->add_option("--repeat", repeat, "send the frames this many times")->capture_default_str();
+
   auto* reload = app.add_subcommand("reload", "ask the server to load a checkpoint from its model directory");
   std::string checkpoint;
   reload->add_option("--checkpoint", checkpoint, "file in the model directory (default: the current one)");
@@ -307,11 +399,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "scat-client: --concurrency and --seconds must be positive\n");
     return 2;
   }
+  if (!token_file.empty()) {
+    if (!ReadFileBytes(token_file, &opts.bearer_token)) {
+      std::fprintf(stderr, "scat-client: cannot read %s\n", token_file.c_str());
+      return 2;
+    }
+    while (!opts.bearer_token.empty() && std::isspace(static_cast<unsigned char>(opts.bearer_token.back())))
+      opts.bearer_token.pop_back();
+  }
   DepthClient client(opts);
   if (*health) return HealthCmd(client);
   if (*info) return Info(client);
   if (*estimate) return Estimate(client, input, output, formats, scale);
   if (*stress) return Stress(client, input, gt, corruptions, severities, seed);
+  if (*stream) return Stream(client, input, output, repeat);
   if (*bench) return Bench(client, input, synthetic, concurrency, seconds, requests);
   if (*reload) {
     pb::ReloadModelResponse r;

@@ -5,15 +5,15 @@
 #include <grpcpp/security/server_credentials.h>
 #include <grpcpp/server_builder.h>
 #include <spdlog/spdlog.h>
-#include <torch/torch.h>
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
 
 namespace scat::serve {
 
 StatusOr<std::unique_ptr<DepthServer>> DepthServer::Create(const ServerOptions& options, EstimatorLoader loader) {
   RETURN_IF_ERROR(options.Validate());
-  if (options.torch_threads > 0) torch::set_num_threads(options.torch_threads);
   std::unique_ptr<DepthServer> s(new DepthServer(options));
   s->metrics_ = std::make_unique<MetricsReporter>();
   s->metrics_->SetReady(false);
@@ -35,7 +35,20 @@ StatusOr<std::unique_ptr<DepthServer>> DepthServer::Create(const ServerOptions& 
   s->models_ = std::make_unique<ModelManager>(mo, std::move(loader), s->metrics_.get());
   ASSIGN_OR_RETURN(s->batcher_, Batcher::Create(options.batching, s->metrics_.get()));
   s->engine_ = std::make_unique<DepthEngine>(s->models_.get(), s->batcher_.get());
-  s->service_ = std::make_unique<DepthServiceImpl>(options, s->engine_.get(), s->models_.get(), s->metrics_.get());
+  std::string token;
+  if (!options.auth_token_file.empty()) {
+    std::ifstream f(options.auth_token_file);
+    if (!f) return NotFoundError("cannot read the auth token file " + options.auth_token_file);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    token = ss.str();
+    const auto first = token.find_first_not_of(" \t\r\n");
+    const auto last = token.find_last_not_of(" \t\r\n");
+    token = first == std::string::npos ? "" : token.substr(first, last - first + 1);
+    if (token.empty()) return InvalidArgumentError("the auth token file " + options.auth_token_file + " is empty");
+  }
+  s->service_ = std::make_unique<DepthServiceImpl>(options, token, s->engine_.get(), s->models_.get(),
+                                                   s->metrics_.get());
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

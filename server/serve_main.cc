@@ -11,6 +11,7 @@
 #include <csignal>
 #include <thread>
 
+#include "core/util/threads.h"
 #include "server/config/server_options.h"
 #include "server/depth_server.h"
 
@@ -43,7 +44,8 @@ int main(int argc, char** argv) {
   auto* o_threads = app.add_option("--inference-threads", flags.batching.inference_threads,
                                    "threads running forward passes")
                         ->capture_default_str();
-  auto* o_torch = app.add_option("--torch-threads", flags.torch_threads, "LibTorch intra-op threads (0 = default)")
+  auto* o_torch = app.add_option("--torch-threads", flags.torch_threads,
+                                 "LibTorch intra-op threads (0 = OMP_NUM_THREADS, else every core)")
                       ->capture_default_str();
   auto* o_pixels = app.add_option("--max-pixels", flags.max_pixels, "largest frame, width x height")
                        ->capture_default_str();
@@ -54,6 +56,10 @@ int main(int argc, char** argv) {
                       ->capture_default_str();
   auto* o_warm = app.add_option("--warmup-runs", flags.warmup_runs, "forward passes before ready")
                      ->capture_default_str();
+  auto* o_token = app.add_option("--auth-token-file", flags.auth_token_file,
+                                 "file with the bearer token clients must send (default: no authentication)");
+  auto* o_scope = app.add_option("--auth-scope", flags.auth_scope, "RPCs needing the token: all or admin")
+                      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug (one line per request), info, warn, error")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -84,10 +90,15 @@ int main(int argc, char** argv) {
   if (given(o_msg)) options.max_message_bytes = flags.max_message_bytes;
   if (given(o_grace)) options.drain_grace_seconds = flags.drain_grace_seconds;
   if (given(o_warm)) options.warmup_runs = flags.warmup_runs;
+  if (given(o_token)) options.auth_token_file = flags.auth_token_file;
+  if (given(o_scope)) options.auth_scope = flags.auth_scope;
   if (Status s = options.Validate(); !s.ok()) {
     spdlog::error("{}", s.ToString());
     return 2;
   }
+
+  const int torch_threads = ConfigureTorchThreads(options.torch_threads);
+  spdlog::info("LibTorch intra-op threads: {}", torch_threads);
 
   // Block the stop signals before any thread starts, so that only sigwait() sees them.
   sigset_t stop_signals;

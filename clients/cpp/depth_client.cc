@@ -47,6 +47,7 @@ std::unique_ptr<grpc::ClientContext> DepthClient::NewContext() const {
   auto ctx = std::make_unique<grpc::ClientContext>();
   ctx->set_deadline(std::chrono::system_clock::now() +
                     std::chrono::milliseconds(static_cast<int64_t>(1000 * options_.timeout_seconds)));
+  if (!options_.bearer_token.empty()) ctx->AddMetadata("authorization", "Bearer " + options_.bearer_token);
   return ctx;
 }
 

@@ -27,6 +27,8 @@ struct ClientOptions {
   double timeout_seconds = 30;
   // Largest message received or sent. Default: 64 MiB (the server's default).
   int max_message_bytes = 64 * 1024 * 1024;
+  // Sent as "authorization: Bearer <token>" when not empty. Default: empty.
+  std::string bearer_token;
 };
 
 // "RESOURCE_EXHAUSTED" etc. for a gRPC status code.

@@ -52,7 +52,9 @@ Status ApplyNode(const YAML::Node& root, ServerOptions* o) {
         {"stream_window", Set(&o->stream_window)},
         {"drain_grace_seconds", Set(&o->drain_grace_seconds)},
         {"drain_delay_seconds", Set(&o->drain_delay_seconds)},
-        {"torch_threads", Set(&o->torch_threads)}}},
+        {"torch_threads", Set(&o->torch_threads)},
+        {"auth_token_file", Set(&o->auth_token_file)},
+        {"auth_scope", Set(&o->auth_scope)}}},
       {"batching",
        {{"max_batch_size", Set(&o->batching.max_batch_size)},
         {"max_queue_delay_us", Set(&o->batching.max_queue_delay_us)},
@@ -85,6 +87,8 @@ Status ServerOptions::Validate() const {
     return InvalidArgumentError("drain times must not be negative");
   if (warmup_runs < 1) return InvalidArgumentError("warmup_runs must be at least 1");
   if (torch_threads < 0) return InvalidArgumentError("torch_threads must not be negative");
+  if (auth_scope != "all" && auth_scope != "admin")
+    return InvalidArgumentError("auth_scope must be 'all' or 'admin', got '" + auth_scope + "'");
   return Status::Ok();
 }
 

@@ -7,7 +7,8 @@
 //               input_width: 0, input_height: 0 }
 //   server:   { host: 0.0.0.0, port: 50051, max_message_bytes: 67108864,
 //               max_pixels: 16777216, max_concurrent_streams: 100, stream_window: 4,
-//               drain_grace_seconds: 30, drain_delay_seconds: 0, torch_threads: 0 }
+//               drain_grace_seconds: 30, drain_delay_seconds: 0, torch_threads: 0,
+//               auth_token_file: "", auth_scope: all }
 //   batching: { max_batch_size: 8, max_queue_delay_us: 0, max_queue_size: 64,
 //               max_background_queue_size: 256, inference_threads: 1 }
 //   metrics:  { host: 0.0.0.0, port: 9090 }
@@ -53,8 +54,15 @@ struct ServerOptions {
   // SIGTERM: time between readiness going off and refusing new calls, for load balancers
   // to notice, seconds. Default: 0.
   double drain_delay_seconds = 0;
-  // LibTorch intra-op threads; 0 keeps LibTorch's default. Default: 0.
+  // LibTorch intra-op threads, set once by scat-serve's main (core/util/threads.h); 0 means
+  // OMP_NUM_THREADS when set, else every hardware thread. Default: 0.
   int torch_threads = 0;
+  // File holding the bearer token clients must send ("authorization: Bearer <token>");
+  // surrounding whitespace is ignored. Empty: no authentication. Default: empty.
+  std::string auth_token_file;
+  // Which RPCs need the token: "all" (every DepthService RPC) or "admin" (ReloadModel only).
+  // grpc.health.v1 never does (load balancers probe it). Default: "all".
+  std::string auth_scope = "all";
 
   // --- batching
   BatcherOptions batching;

@@ -90,13 +90,14 @@ StatusOr<ReloadResult> ModelManager::Reload(const std::string& checkpoint) {
   }
   fs::path target = checkpoint.empty() ? fs::path(current->path) : fs::path(checkpoint);
   if (target.is_relative() && !checkpoint.empty()) target = fs::path(dir) / target;
-  std::error_code ec;
-  const fs::path canon_dir = fs::weakly_canonical(dir, ec);
-  const fs::path canon = fs::weakly_canonical(target, ec);
+  // Absolute first: weakly_canonical keeps a relative path relative when nothing of it exists.
+  std::error_code ec_dir, ec_target;
+  const fs::path canon_dir = fs::weakly_canonical(fs::absolute(dir), ec_dir);
+  const fs::path canon = fs::weakly_canonical(fs::absolute(target), ec_target);
   auto rel = canon.lexically_relative(canon_dir);
   StatusOr<ReloadResult> r =
-      PermissionDeniedError("checkpoint " + checkpoint + " is outside the model directory " + dir);
-  if (!ec && !rel.empty() && *rel.begin() != "..") r = Load(canon.string());
+      PermissionDeniedError("checkpoint " + target.string() + " is outside the model directory " + dir);
+  if (!ec_dir && !ec_target && !rel.empty() && *rel.begin() != "..") r = Load(canon.string());
   if (metrics_) metrics_->ReloadDone(r.ok());
   if (!r.ok()) spdlog::warn("reload refused, {} keeps serving: {}", current->identity.model_id, r.status().ToString());
   return r;

@@ -76,8 +76,8 @@ MetricsReporter::MetricsReporter()
   reloads_.Add({{"result", "refused"}});
 }
 
-void MetricsReporter::RequestDone(const std::string& method, StatusCode code, double seconds) {
-  requests_.Add({{"method", method}, {"code", StatusCodeName(code)}}).Increment();
+void MetricsReporter::RequestDone(const std::string& method, const std::string& code, double seconds) {
+  requests_.Add({{"method", method}, {"code", code}}).Increment();
   prometheus::Histogram* h;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -113,8 +113,8 @@ void MetricsReporter::ModelServing(const ModelIdentity& id, double load_seconds)
 
 void MetricsReporter::ReloadDone(bool ok) { reloads_.Add({{"result", ok ? "ok" : "refused"}}).Increment(); }
 
-void MetricsReporter::StressTestDone(StatusCode code) {
-  stress_tests_.Add({{"code", StatusCodeName(code)}}).Increment();
+void MetricsReporter::StressTestDone(const std::string& code) {
+  stress_tests_.Add({{"code", code}}).Increment();
 }
 
 void MetricsReporter::SetReady(bool ready) { ready_.Set(ready ? 1 : 0); }

@@ -29,8 +29,8 @@ class MetricsReporter {
   MetricsReporter();
 
   // One finished RPC: scat_requests_total{method,code} and, for every code,
-  // scat_request_duration_seconds{method}.
-  void RequestDone(const std::string& method, StatusCode code, double seconds);
+  // scat_request_duration_seconds{method}. `code` is the gRPC name ("OK", "UNAUTHENTICATED").
+  void RequestDone(const std::string& method, const std::string& code, double seconds);
   // One frame's wait from enqueue to the start of its batch.
   void QueueWait(double seconds);
   // One forward pass over `batch_size` frames.
@@ -44,7 +44,7 @@ class MetricsReporter {
   // A reload attempt: result "ok" or "refused".
   void ReloadDone(bool ok);
   // A finished StressTest, by status code.
-  void StressTestDone(StatusCode code);
+  void StressTestDone(const std::string& code);
   // 1 when ready (loaded, warmed up, not draining).
   void SetReady(bool ready);
 

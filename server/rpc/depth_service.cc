@@ -30,21 +30,46 @@ Clock::time_point SteadyDeadline(const grpc::ServerContext* ctx) {
 
 }  // namespace
 
-grpc::Status DepthServiceImpl::Handle(const char* method, const std::function<Status()>& body) {
+grpc::Status DepthServiceImpl::Authenticate(const grpc::ServerContext* ctx, Access access) const {
+  if (auth_token_.empty()) return grpc::Status::OK;
+  if (access == Access::kUser && options_.auth_scope == "admin") return grpc::Status::OK;
+  const std::string expected = "Bearer " + auth_token_;
+  const auto& md = ctx->client_metadata();
+  auto it = md.find("authorization");
+  bool match = false;
+  if (it != md.end() && it->second.size() == expected.size()) {
+    unsigned char diff = 0;  // constant time in the token's length
+    const char* got = it->second.data();
+    for (size_t i = 0; i < expected.size(); ++i) diff |= static_cast<unsigned char>(got[i] ^ expected[i]);
+    match = diff == 0;
+  }
+  if (match) return grpc::Status::OK;
+  return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
+                      it == md.end() ? "missing bearer token (metadata 'authorization: Bearer <token>')"
+                                     : "wrong bearer token");
+}
+
+grpc::Status DepthServiceImpl::Handle(grpc::ServerContext* ctx, const char* method, Access access,
+                                      const std::function<Status()>& body) {
   const auto t0 = Clock::now();
   metrics_->InflightAdd(1);
-  Status s;
-  try {
-    s = body();
-  } catch (const std::exception& e) {  // a bug, not an expected failure: keep serving
-    s = InternalError(std::string("unexpected exception: ") + e.what());
+  grpc::Status gs = Authenticate(ctx, access);
+  if (gs.ok()) {
+    Status s;
+    try {
+      s = body();
+    } catch (const std::exception& e) {  // a bug, not an expected failure: keep serving
+      s = InternalError(std::string("unexpected exception: ") + e.what());
+    }
+    gs = ToGrpcStatus(s);
   }
   metrics_->InflightAdd(-1);
   const double seconds = Since(t0);
-  metrics_->RequestDone(method, s.code(), seconds);
-  if (s.ok()) spdlog::debug("{} OK {:.2f} ms", method, 1000 * seconds);
-  else spdlog::debug("{} {} {:.2f} ms: {}", method, StatusCodeName(s.code()), 1000 * seconds, s.message());
-  return ToGrpcStatus(s);
+  const char* code = GrpcCodeName(gs.error_code());
+  metrics_->RequestDone(method, code, seconds);
+  if (gs.ok()) spdlog::debug("{} OK {:.2f} ms", method, 1000 * seconds);
+  else spdlog::debug("{} {} {:.2f} ms: {}", method, code, 1000 * seconds, gs.error_message());
+  return gs;
 }
 
 Status DepthServiceImpl::CheckServing() const {
@@ -68,7 +93,7 @@ StatusOr<FrameRequest> DepthServiceImpl::ToFrameRequest(grpc::ServerContext* ctx
 
 grpc::Status DepthServiceImpl::Estimate(grpc::ServerContext* ctx, const pb::EstimateRequest* req,
                                         pb::EstimateResponse* resp) {
-  return Handle("Estimate", [&]() -> Status {
+  return Handle(ctx, "Estimate", Access::kUser, [&]() -> Status {
     const auto t0 = Clock::now();
     RETURN_IF_ERROR(CheckServing());
     ASSIGN_OR_RETURN(FrameRequest fr, ToFrameRequest(ctx, *req));
@@ -82,7 +107,7 @@ grpc::Status DepthServiceImpl::Estimate(grpc::ServerContext* ctx, const pb::Esti
 
 grpc::Status DepthServiceImpl::EstimateStream(
     grpc::ServerContext* ctx, grpc::ServerReaderWriter<pb::StreamResponse, pb::EstimateRequest>* stream) {
-  return Handle("EstimateStream", [&]() -> Status {
+  return Handle(ctx, "EstimateStream", Access::kUser, [&]() -> Status {
     RETURN_IF_ERROR(CheckServing());
     // The reader (this thread) decodes and submits; the writer answers in request order.
     // At most stream_window frames are in flight: past that the reader stops reading, and
@@ -167,7 +192,7 @@ grpc::Status DepthServiceImpl::EstimateStream(
 
 grpc::Status DepthServiceImpl::StressTest(grpc::ServerContext* ctx, const pb::StressTestRequest* req,
                                           grpc::ServerWriter<pb::StressTestResponse>* writer) {
-  grpc::Status gs = Handle("StressTest", [&]() -> Status {
+  grpc::Status gs = Handle(ctx, "StressTest", Access::kUser, [&]() -> Status {
     RETURN_IF_ERROR(CheckServing());
     ASSIGN_OR_RETURN(DecodedFrame f, DecodeFrame(req->image(), options_.max_pixels));
     StressTestSpec spec;
@@ -196,13 +221,13 @@ grpc::Status DepthServiceImpl::StressTest(grpc::ServerContext* ctx, const pb::St
                  r.against_ground_truth ? "vs ground truth" : "vs clean prediction");
     return Status::Ok();
   });
-  metrics_->StressTestDone(static_cast<StatusCode>(gs.error_code()));
+  metrics_->StressTestDone(GrpcCodeName(gs.error_code()));
   return gs;
 }
 
-grpc::Status DepthServiceImpl::GetModelMetadata(grpc::ServerContext*, const pb::GetModelMetadataRequest*,
+grpc::Status DepthServiceImpl::GetModelMetadata(grpc::ServerContext* ctx, const pb::GetModelMetadataRequest*,
                                                 pb::GetModelMetadataResponse* resp) {
-  return Handle("GetModelMetadata", [&]() -> Status {
+  return Handle(ctx, "GetModelMetadata", Access::kUser, [&]() -> Status {
     auto m = models_->Current();
     if (!m) return UnavailableError("no model is loaded yet");
     const CheckpointMetadata& md = m->estimator->metadata();
@@ -224,25 +249,25 @@ grpc::Status DepthServiceImpl::GetModelMetadata(grpc::ServerContext*, const pb::
   });
 }
 
-grpc::Status DepthServiceImpl::ServerLive(grpc::ServerContext*, const pb::ServerLiveRequest*,
+grpc::Status DepthServiceImpl::ServerLive(grpc::ServerContext* ctx, const pb::ServerLiveRequest*,
                                           pb::ServerLiveResponse* resp) {
-  return Handle("ServerLive", [&] {
+  return Handle(ctx, "ServerLive", Access::kUser, [&] {
     resp->set_live(true);
     return Status::Ok();
   });
 }
 
-grpc::Status DepthServiceImpl::ServerReady(grpc::ServerContext*, const pb::ServerReadyRequest*,
+grpc::Status DepthServiceImpl::ServerReady(grpc::ServerContext* ctx, const pb::ServerReadyRequest*,
                                            pb::ServerReadyResponse* resp) {
-  return Handle("ServerReady", [&] {
+  return Handle(ctx, "ServerReady", Access::kUser, [&] {
     resp->set_ready(ready());
     return Status::Ok();
   });
 }
 
-grpc::Status DepthServiceImpl::ModelReady(grpc::ServerContext*, const pb::ModelReadyRequest*,
+grpc::Status DepthServiceImpl::ModelReady(grpc::ServerContext* ctx, const pb::ModelReadyRequest*,
                                           pb::ModelReadyResponse* resp) {
-  return Handle("ModelReady", [&] {
+  return Handle(ctx, "ModelReady", Access::kUser, [&] {
     auto m = models_->Current();
     resp->set_ready(m != nullptr && ready_);
     if (m) ToProto(m->identity, resp->mutable_model());
@@ -250,9 +275,9 @@ grpc::Status DepthServiceImpl::ModelReady(grpc::ServerContext*, const pb::ModelR
   });
 }
 
-grpc::Status DepthServiceImpl::ReloadModel(grpc::ServerContext*, const pb::ReloadModelRequest* req,
+grpc::Status DepthServiceImpl::ReloadModel(grpc::ServerContext* ctx, const pb::ReloadModelRequest* req,
                                            pb::ReloadModelResponse* resp) {
-  return Handle("ReloadModel", [&]() -> Status {
+  return Handle(ctx, "ReloadModel", Access::kAdmin, [&]() -> Status {
     if (draining_) return UnavailableError("server is draining; not reloading");
     ASSIGN_OR_RETURN(ReloadResult r, models_->Reload(req->checkpoint()));
     ToProto(r.previous, resp->mutable_previous());
@@ -262,9 +287,9 @@ grpc::Status DepthServiceImpl::ReloadModel(grpc::ServerContext*, const pb::Reloa
   });
 }
 
-grpc::Status DepthServiceImpl::GetProbeResults(grpc::ServerContext*, const pb::GetProbeResultsRequest*,
+grpc::Status DepthServiceImpl::GetProbeResults(grpc::ServerContext* ctx, const pb::GetProbeResultsRequest*,
                                                pb::GetProbeResultsResponse* resp) {
-  return Handle("GetProbeResults", [&] {
+  return Handle(ctx, "GetProbeResults", Access::kUser, [&] {
     resp->set_available(false);  // live probes are not part of this server yet
     return Status::Ok();
   });

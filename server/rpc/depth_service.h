@@ -22,9 +22,10 @@ namespace scat::serve {
 
 class DepthServiceImpl final : public ::scatdepth::v1::DepthService::Service {
  public:
-  DepthServiceImpl(const ServerOptions& options, DepthEngine* engine, ModelManager* models,
+  // `auth_token` empty: no authentication.
+  DepthServiceImpl(const ServerOptions& options, std::string auth_token, DepthEngine* engine, ModelManager* models,
                    MetricsReporter* metrics)
-      : options_(options), engine_(engine), models_(models), metrics_(metrics) {}
+      : options_(options), auth_token_(std::move(auth_token)), engine_(engine), models_(models), metrics_(metrics) {}
 
   // Readiness: frames are refused with UNAVAILABLE until ready and once draining.
   void SetReady(bool ready) { ready_ = ready; }
@@ -52,12 +53,18 @@ class DepthServiceImpl final : public ::scatdepth::v1::DepthService::Service {
                                ::scatdepth::v1::GetProbeResultsResponse* resp) override;
 
  private:
-  grpc::Status Handle(const char* method, const std::function<Status()>& body);
+  // Which calls need the bearer token (ServerOptions::auth_scope).
+  enum class Access { kUser, kAdmin };
+  grpc::Status Handle(grpc::ServerContext* ctx, const char* method, Access access,
+                      const std::function<Status()>& body);
+  // OK, or UNAUTHENTICATED when a token is configured for this access and missing/wrong.
+  grpc::Status Authenticate(const grpc::ServerContext* ctx, Access access) const;
   Status CheckServing() const;
   // The frame request of one EstimateRequest (decoded; raw frames point into `req`).
   StatusOr<FrameRequest> ToFrameRequest(grpc::ServerContext* ctx, const ::scatdepth::v1::EstimateRequest& req) const;
 
   const ServerOptions options_;
+  const std::string auth_token_;
   DepthEngine* engine_;
   ModelManager* models_;
   MetricsReporter* metrics_;

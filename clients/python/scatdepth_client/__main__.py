@@ -72,6 +72,7 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--server", default="127.0.0.1:50051")
     parser.add_argument("--timeout", type=float, default=30.0, help="seconds per call")
+    parser.add_argument("--token-file", default="", help="file with the server's bearer token")
     sub = parser.add_subparsers(dest="command", required=True)
     e = sub.add_parser("estimate")
     e.add_argument("--input", required=True)
@@ -84,7 +85,11 @@ def main(argv=None):
     s.add_argument("--severities", default="")
     sub.add_parser("health")
     args = parser.parse_args(argv)
-    client = scatdepth_client.DepthClient(args.server, timeout=args.timeout)
+    token = ""
+    if args.token_file:
+        with open(args.token_file) as f:
+            token = f.read().strip()
+    client = scatdepth_client.DepthClient(args.server, timeout=args.timeout, token=token)
     try:
         if args.command == "estimate":
             return _estimate(client, args)

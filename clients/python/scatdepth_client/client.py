@@ -26,19 +26,21 @@ class RpcFailure(Exception):
 class DepthClient:
     """One channel to scat-serve. Thread-safe like the gRPC channel beneath it."""
 
-    def __init__(self, server="127.0.0.1:50051", timeout=30.0):
+    def __init__(self, server="127.0.0.1:50051", timeout=30.0, token=""):
         options = [("grpc.max_receive_message_length", MAX_MESSAGE_BYTES),
                    ("grpc.max_send_message_length", MAX_MESSAGE_BYTES)]
         self._channel = grpc.insecure_channel(server, options=options)
         self._stub = pb_grpc.DepthServiceStub(self._channel)
         self.timeout = timeout
+        # Sent as "authorization: Bearer <token>" when the server asks for one.
+        self._metadata = (("authorization", "Bearer " + token),) if token else ()
 
     def close(self):
         self._channel.close()
 
     def _call(self, method, request):
         try:
-            return getattr(self._stub, method)(request, timeout=self.timeout)
+            return getattr(self._stub, method)(request, timeout=self.timeout, metadata=self._metadata)
         except grpc.RpcError as e:
             raise RpcFailure(method, e) from None
 
@@ -64,7 +66,7 @@ class DepthClient:
                                    seed=seed)
         report = None
         try:
-            for msg in self._stub.StressTest(req, timeout=self.timeout):
+            for msg in self._stub.StressTest(req, timeout=self.timeout, metadata=self._metadata):
                 if msg.HasField("progress") and on_progress:
                     on_progress(msg.progress)
                 if msg.HasField("report"):

@@ -176,6 +176,16 @@ TEST_F(ServeClientE2E, ClientsMetricsAndCleanStop) {
   EXPECT_NE(stress.output.find("pixelate"), std::string::npos) << stress.output;
   EXPECT_NE(stress.output.find("mRR"), std::string::npos) << stress.output;
 
+  // stream: a folder of frames as one stream, in order, with fps and latency.
+  const std::string frames = tmp_ / "frames";
+  fs::create_directories(frames);
+  for (int i = 0; i < 3; ++i) fs::copy_file(frame_, frames + "/f" + std::to_string(i) + ".png");
+  Outcome stream = Shell(bin_ + "/scat-client stream --server " + server_ + " --input " + frames + " --output " +
+                         tmp_ / "streamed" + " --repeat 2");
+  ASSERT_EQ(stream.code, 0) << stream.output;
+  EXPECT_NE(stream.output.find("stream: 6 frames"), std::string::npos) << stream.output;
+  EXPECT_TRUE(fs::exists(tmp_ / "streamed/f2_depth.png"));
+
   // bench: bounded and self-stopping.
   Outcome bench = Shell(bin_ + "/scat-client bench --server " + server_ + " --synthetic 128x64 --concurrency 2 --requests 6");
   ASSERT_EQ(bench.code, 0) << bench.output;
