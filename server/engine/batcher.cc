@@ -7,6 +7,11 @@
 #include "server/metrics/metrics_reporter.h"
 
 namespace scat::serve {
+
+namespace {
+// How close to its deadline a cancelled job counts as expired (see where jobs are dropped).
+constexpr auto kDeadlineSlack = std::chrono::milliseconds(250);
+}  // namespace
 namespace {
 
 double SecondsBetween(BatchJob::Clock::time_point a, BatchJob::Clock::time_point b) {
@@ -126,8 +131,11 @@ std::vector<std::shared_ptr<BatchJob>> Batcher::TakeBatch(std::unique_lock<std::
     lock.unlock();
     for (auto& j : dropped) {
       const double waited_ms = 1000 * SecondsBetween(j->enqueued, now);
-      // An expired deadline also cancels the call server-side: report the deadline.
-      if (j->deadline <= now)
+      // An expired deadline also cancels the call server-side: report the deadline. The
+      // client's own deadline passes first (the server's copy is later by the transit time)
+      // and its cancellation arrives before ours expires, so a cancellation close to the
+      // deadline is the deadline too.
+      if (j->deadline <= now + kDeadlineSlack)
         j->result.set_value(DeadlineExceededError("deadline expired after " + std::to_string(waited_ms) +
                                                   " ms in the queue, before inference"));
       else

@@ -57,7 +57,10 @@ TEST_F(QueueTest, FrameThatWaitedPastItsDeadlineIsNotRun) {
   model_->Hold();
   auto running = Async();
   model_->WaitEntered(2);
-  auto late = Async(0.2);
+  // A deadline long enough for the frame to reach the queue even on a loaded machine (a frame
+  // that expires in transit never reaches the handler), short enough to expire while held.
+  auto late = Async(1.0);
+  ASSERT_TRUE(Eventually([&] { return server_->batcher().queue_depth(Priority::kLive) == 1; }));
   EXPECT_EQ(late.get().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   model_->Release();
   EXPECT_TRUE(running.get().ok());
@@ -65,7 +68,7 @@ TEST_F(QueueTest, FrameThatWaitedPastItsDeadlineIsNotRun) {
   EXPECT_TRUE(Eventually([&] {
     return MetricValue(server_->metrics().Text(),
                        "scat_requests_total{code=\"DEADLINE_EXCEEDED\",method=\"Estimate\"}") == 1;
-  }));
+  })) << server_->metrics().Text().substr(0, 1500);
   EXPECT_EQ(model_->batch_sizes().size(), 2u);  // warm-up and `running` only
 }
 
