@@ -2,6 +2,9 @@
 // that waited past its deadline is not run, and the metrics count both.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include <future>
 
 #include "tests/server/server_test_util.h"
@@ -62,6 +65,9 @@ TEST_F(QueueTest, FrameThatWaitedPastItsDeadlineIsNotRun) {
   auto late = Async(1.0);
   ASSERT_TRUE(Eventually([&] { return server_->batcher().queue_depth(Priority::kLive) == 1; }));
   EXPECT_EQ(late.get().error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  // The server's copy of the deadline is later than the client's by the transit time, and the
+  // client's cancellation may still be on its way: let both pass before the queue moves.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   model_->Release();
   EXPECT_TRUE(running.get().ok());
   // Server side the handler ends when its frame is dequeued, expired, without a forward pass.
