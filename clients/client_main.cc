@@ -86,8 +86,8 @@ int Info(const DepthClient& c) {
   return 0;
 }
 
-int Estimate(const DepthClient& c, const std::string& input, const std::string& output, const std::string& formats,
-             float scale) {
+// The images of a folder (sorted by name), or the one file given.
+std::vector<fs::path> ListImages(const std::string& input) {
   std::vector<fs::path> files;
   if (fs::is_directory(input)) {
     for (const auto& e : fs::directory_iterator(input))
@@ -96,6 +96,12 @@ int Estimate(const DepthClient& c, const std::string& input, const std::string& 
   } else {
     files.push_back(input);
   }
+  return files;
+}
+
+int Estimate(const DepthClient& c, const std::string& input, const std::string& output, const std::string& formats,
+             float scale) {
+  const std::vector<fs::path> files = ListImages(input);
   if (files.empty()) {
     std::fprintf(stderr, "scat-client: no images in %s\n", input.c_str());
     return 2;
@@ -262,14 +268,7 @@ int Bench(const DepthClient& c, const std::string& input, const std::string& syn
 
 
 int Stream(const DepthClient& c, const std::string& input, const std::string& output, int repeat) {
-  std::vector<fs::path> files;
-  if (fs::is_directory(input)) {
-    for (const auto& e : fs::directory_iterator(input))
-      if (e.is_regular_file() && IsImage(e.path())) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-  } else {
-    files.push_back(input);
-  }
+  const std::vector<fs::path> files = ListImages(input);
   std::vector<std::string> frames(files.size());
   for (size_t i = 0; i < files.size(); ++i)
     if (!ReadFileBytes(files[i].string(), &frames[i])) {

@@ -228,9 +228,7 @@ Status Trainer::Resume() {
       train_state.emplace_back(name, t);
     }
   }
-  // Check everything before changing anything.
-  DepthNet depth_check(depth_->arch());
-  RETURN_IF_ERROR(LoadState(*depth_check, ckpt.tensors, "depth."));
+  // Each LoadState checks all its tensors before copying any; a failure here ends the run.
   RETURN_IF_ERROR(LoadState(*depth_, ckpt.tensors, "depth."));
   RETURN_IF_ERROR(LoadState(*pose_, ckpt.tensors, "pose."));
   RETURN_IF_ERROR(mode_->LoadState(train_state));

@@ -160,29 +160,7 @@ TEST_F(ReloadTest, GoodCheckpointIsSwappedInUnderLoadWithoutAFailedRequest) {
   EXPECT_EQ(text.find("model_id=\"a.ckpt\""), std::string::npos);  // the old model's info series is gone
 }
 
-// GET http://127.0.0.1:port/metrics; the whole response (status line, headers, body).
-std::string HttpGet(int port, const std::string& path) {
-  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    return "";
-  }
-  const std::string req = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
-  if (::send(fd, req.data(), req.size(), 0) < 0) {
-    ::close(fd);
-    return "";
-  }
-  std::string out;
-  char buf[4096];
-  ssize_t n;
-  while ((n = ::recv(fd, buf, sizeof buf, 0)) > 0) out.append(buf, n);
-  ::close(fd);
-  return out;
-}
+using scat::testing::HttpGet;
 
 TEST(Metrics, CountsAKnownNumberOfRequestsOnTheHttpEndpoint) {
   auto model = std::make_shared<FakeDepthModel>();
