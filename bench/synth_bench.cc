@@ -5,7 +5,9 @@
 // Prints frames/s of (a) rendering alone, one frame at a time on `threads` workers (the
 // issue's ≥100 frames/s target at 640x192), (b) the same on one thread (the baseline, same
 // run), and (c) render + PNG encode of image and depth, frames spread over the workers as
-// scat-synth does (no disk writes). The machine is shared, so numbers are noisy.
+// scat-synth does (no disk writes), for the left camera alone and for the stereo pair
+// (image_02 + image_03, scat-synth's default). The machine is shared, so numbers are
+// noisy; the CPU-ms/frame figures do not count time other jobs hold the cores.
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -66,24 +68,33 @@ int main(int argc, char** argv) {
   std::printf("speed-up %d threads vs 1: %.2fx\n", threads, multi / single);
 
   synth::Renderer r1(&*scene, synth::RenderOptions{1});
-  std::atomic<int> next{0};
-  std::atomic<size_t> bytes{0};
-  t0 = Clock::now();
-  auto work = [&] {
-    for (int f; (f = next.fetch_add(1)) < n;) {
-      auto fr = r1.Render(f);
-      auto png = EncodePng(fr.bgr);
-      auto d16 = DepthToUint16(fr.depth);
-      auto dpng = EncodePng(*d16);
-      bytes += png->size() + dpng->size();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  const double fps = n / Seconds(t0);
-  std::printf("render + PNG encode (image, depth), frames over %d workers: %.1f frames/s, %.0f KiB/frame\n", threads,
-              fps, bytes / 1024.0 / n);
+  for (int cameras = 1; cameras <= 2; ++cameras) {
+    std::atomic<int> next{0};
+    std::atomic<size_t> bytes{0};
+    t0 = Clock::now();
+    const double cpu0 = CpuSeconds();
+    auto work = [&] {
+      for (int f; (f = next.fetch_add(1)) < n;) {
+        for (int cam = 0; cam < cameras; ++cam) {
+          const synth::CameraState& left = scene->trajectory[f];
+          auto fr = r1.RenderAt(cam ? synth::RightCamera(left) : left);
+          auto png = EncodePng(fr.bgr);
+          auto d16 = DepthToUint16(fr.depth);
+          auto dpng = EncodePng(*d16);
+          bytes += png->size() + dpng->size();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    const double fps = n / Seconds(t0);
+    const double cpu_ms = (CpuSeconds() - cpu0) * 1e3 / n;
+    std::printf("render + PNG encode (image, depth), %s, frames over %d workers: %.1f frames/s (%.1f images/s), "
+                "%.2f CPU-ms/frame, %.0f KiB/frame\n",
+                cameras == 1 ? "image_02 only" : "image_02 + image_03", threads, fps, fps * cameras, cpu_ms,
+                bytes / 1024.0 / n);
+  }
   return 0;
 }

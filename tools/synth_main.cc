@@ -36,6 +36,12 @@ int main(int argc, char** argv) {
   app.add_option("--test-fraction", o.test_fraction, "share of drives held out for test")->capture_default_str();
   app.add_option("--val-fraction", o.val_fraction, "share of drives held out for validation")->capture_default_str();
   app.add_option("--threads", o.threads, "worker threads (0 = all cores)")->capture_default_str();
+  app.add_flag("--stereo,!--no-stereo", o.stereo,
+               "also render the right camera (image_03, 0.54 m baseline); --no-stereo: image_02 only")
+      ->capture_default_str();
+  app.add_option("--split-sides", o.split_sides, "sides in train/val split files: l, or lr (needs --stereo)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"l", "lr"}));
   CLI11_PARSE(app, argc, argv);
 
   auto r = synth::WriteTinyCity(o);
@@ -43,8 +49,10 @@ int main(int argc, char** argv) {
     spdlog::error("{}", r.status().ToString());
     return r.status().code() == StatusCode::kInvalidArgument ? 2 : 1;
   }
-  spdlog::info("{} frames in {} drives written to {} ({:.0f} frames/s rendered+encoded+written); splits: {} train, {} val, {} test",
-               r->frames_written, r->folders.size(), o.output, r->frames_written / std::max(r->render_seconds, 1e-9),
+  spdlog::info("{} frames ({} images) in {} drives written to {} ({:.0f} images/s rendered+encoded+written); splits: {} "
+               "train, {} val, {} test",
+               r->frames_written, r->images_written, r->folders.size(), o.output,
+               r->images_written / std::max(r->render_seconds, 1e-9),
                r->train.size(), r->val.size(), r->test.size());
   return 0;
 }

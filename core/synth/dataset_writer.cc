@@ -21,7 +21,7 @@
 namespace scat::synth {
 namespace {
 
-nlohmann::json SceneRecord(const Scene& s, uint64_t seed) {
+nlohmann::json SceneRecord(const Scene& s, uint64_t seed, bool stereo) {
   nlohmann::json j;
   j["generator"] = "TinyCity";
   j["sequence_seed"] = seed;
@@ -43,7 +43,12 @@ nlohmann::json SceneRecord(const Scene& s, uint64_t seed) {
   j["mean_speed_m_per_frame"] = t.size() > 1 ? (t.back().z - t.front().z) / (t.size() - 1) : 0.0;
   j["max_depth_m"] = s.options.max_depth_m;
   j["depth_png"] = "uint16, metres x 256, 0 = no depth (sky or beyond max_depth_m)";
-  j["poses"] = "poses.txt: per frame 12 floats, row-major 3x4 camera-to-world, world = frame 0 camera";
+  j["poses"] = "poses.txt: per frame 12 floats, row-major 3x4 camera-to-world of image_02, world = frame 0 camera";
+  j["cameras"] = stereo ? nlohmann::json{"image_02", "image_03"} : nlohmann::json{"image_02"};
+  if (stereo) {
+    j["stereo_baseline_m"] = kStereoBaselineM;
+    j["image_03_pose"] = "pose of image_02 times [I | (baseline, 0, 0)]: same orientation, baseline along camera x";
+  }
   return j;
 }
 
@@ -63,8 +68,10 @@ Status WriteCalibration(const TinyCityOptions& o, const Scene& s) {
   kitti::CamToCamCalibration cam;
   cam.calib_time = "01-Jan-2000 00:00:00";
   const int w = s.options.width, h = s.options.height;
-  for (int i = 0; i < 4; ++i)  // 0/2 the rendered camera; 1/3 a 0.54 m stereo partner (not rendered)
-    cam.cameras[i] = kitti::PinholeCamera(s.fx, s.fy, s.cx, s.cy, w, h, (i % 2) ? 0.54 : 0.0);
+  // 0/2 the left colour camera; 1/3 the right one, kStereoBaselineM to its right: KITTI's
+  // P_rect_03 = [K | (-fx·b, 0, 0)ᵀ] in rectified camera-0 coordinates.
+  for (int i = 0; i < 4; ++i)
+    cam.cameras[i] = kitti::PinholeCamera(s.fx, s.fy, s.cx, s.cy, w, h, (i % 2) ? double{kStereoBaselineM} : 0.0);
   kitti::VeloToCamCalibration velo;  // velodyne axes (x fwd, y left, z up) -> camera axes
   velo.R = {0, -1, 0, 0, 0, -1, 1, 0, 0};
   velo.calib_time = cam.calib_time;
@@ -74,19 +81,28 @@ Status WriteCalibration(const TinyCityOptions& o, const Scene& s) {
 
 Status WriteSequence(const TinyCityOptions& o, const Scene& scene, const std::string& folder, uint64_t seed, int threads) {
   RETURN_IF_ERROR(kitti::WritePoses(kitti::PosesPath(o.output, folder), TrajectoryPoses(scene)));
-  RETURN_IF_ERROR(WriteFileAtomic(o.output + "/" + folder + "/scene.json", SceneRecord(scene, seed).dump(2) + "\n"));
-  RETURN_IF_ERROR(WriteFileAtomic(o.output + "/" + folder + "/image_02/timestamps.txt", Timestamps(o.frames)));
-  RETURN_IF_ERROR(MakeDirs(o.output + "/" + folder + "/image_02/data"));
-  RETURN_IF_ERROR(MakeDirs(o.output + "/" + folder + "/proj_depth/groundtruth/image_02"));
+  RETURN_IF_ERROR(WriteFileAtomic(o.output + "/" + folder + "/scene.json", SceneRecord(scene, seed, o.stereo).dump(2) + "\n"));
+  const std::string sides = o.stereo ? "lr" : "l";
+  for (char side : sides) {
+    const std::string cam = "image_0" + std::to_string(kitti::CameraOfSide(side));
+    RETURN_IF_ERROR(WriteFileAtomic(o.output + "/" + folder + "/" + cam + "/timestamps.txt", Timestamps(o.frames)));
+    RETURN_IF_ERROR(MakeDirs(o.output + "/" + folder + "/" + cam + "/data"));
+    RETURN_IF_ERROR(MakeDirs(o.output + "/" + folder + "/proj_depth/groundtruth/" + cam));
+  }
   const Renderer renderer(&scene, RenderOptions{1});
   std::atomic<int> next{0};
   std::mutex mu;
   Status first_error;
   auto work = [&] {
     for (int f; (f = next.fetch_add(1)) < o.frames;) {
-      RenderedFrame r = renderer.Render(f);
-      Status st = WritePng(kitti::ImagePath(o.output, folder, f), r.bgr);
-      if (st.ok()) st = WriteDepthPng(kitti::DepthGtPath(o.output, folder, f), r.depth);
+      Status st;
+      for (char side : sides) {
+        const CameraState& left = scene.trajectory[f];
+        RenderedFrame r = renderer.RenderAt(side == 'r' ? RightCamera(left) : left);
+        st = WritePng(kitti::ImagePath(o.output, folder, f, side), r.bgr);
+        if (st.ok()) st = WriteDepthPng(kitti::DepthGtPath(o.output, folder, f, side), r.depth);
+        if (!st.ok()) break;
+      }
       if (!st.ok()) {
         std::lock_guard<std::mutex> lock(mu);
         if (first_error.ok()) first_error = st;
@@ -121,7 +137,7 @@ void MakeSplits(const TinyCityOptions& o, const std::vector<std::string>& folder
     }
     for (int f = 1; f + 1 < o.frames; ++f) {
       const bool val = i >= n_train || (n_val == 0 && f % 10 == 5);
-      (val ? out->val : out->train).push_back({folders[i], f, 'l'});
+      for (char side : o.split_sides) (val ? out->val : out->train).push_back({folders[i], f, side});
     }
   }
 }
@@ -131,6 +147,8 @@ StatusOr<TinyCitySummary> WriteTinyCity(const TinyCityOptions& o) {
   if (o.sequences < 1 || o.sequences > 9999) return InvalidArgumentError("sequences must be 1..9999");
   if (o.frames < 3) return InvalidArgumentError("frames must be at least 3 (samples need both neighbours)");
   if (o.date.empty() || o.date.find('/') != std::string::npos) return InvalidArgumentError("bad date folder name");
+  if (o.split_sides != "l" && o.split_sides != "lr") return InvalidArgumentError("split sides must be l or lr");
+  if (o.split_sides == "lr" && !o.stereo) return InvalidArgumentError("split sides lr need the right camera (stereo)");
   SceneOptions so = o.scene;
   so.frames = o.frames;
   RETURN_IF_ERROR(ValidateSceneOptions(so));
@@ -148,9 +166,11 @@ StatusOr<TinyCitySummary> WriteTinyCity(const TinyCityOptions& o) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     sum.render_seconds += secs;
     sum.frames_written += o.frames;
+    sum.images_written += o.frames * (o.stereo ? 2 : 1);
     sum.folders.push_back(folder);
-    spdlog::info("{}: {} frames, {:.1f} m, {:.0f} frames/s", folder, o.frames,
-                 scene.trajectory.back().z - scene.trajectory.front().z, o.frames / std::max(secs, 1e-9));
+    spdlog::info("{}: {} frames{}, {:.1f} m, {:.0f} images/s", folder, o.frames, o.stereo ? " x 2 cameras" : "",
+                 scene.trajectory.back().z - scene.trajectory.front().z,
+                 o.frames * (o.stereo ? 2 : 1) / std::max(secs, 1e-9));
   }
   MakeSplits(o, sum.folders, &sum);
   RETURN_IF_ERROR(kitti::WriteSplitFile(o.output + "/splits/train_files.txt", sum.train));

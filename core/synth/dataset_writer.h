@@ -5,7 +5,9 @@
 //   DIR/<date>/calib_cam_to_cam.txt, calib_velo_to_cam.txt
 //   DIR/<date>/<date>_drive_<nnnn>_sync/image_02/data/%010d.png          (8-bit RGB)
 //   DIR/<date>/<date>_drive_<nnnn>_sync/image_02/timestamps.txt          (10 Hz)
+//   DIR/<date>/<date>_drive_<nnnn>_sync/image_03/...                      (right camera, --stereo)
 //   DIR/<date>/<date>_drive_<nnnn>_sync/proj_depth/groundtruth/image_02/%010d.png
+//   DIR/<date>/<date>_drive_<nnnn>_sync/proj_depth/groundtruth/image_03/%010d.png (--stereo)
 //   DIR/<date>/<date>_drive_<nnnn>_sync/poses.txt                        (3x4 cam-to-world)
 //   DIR/<date>/<date>_drive_<nnnn>_sync/scene.json                       (generator record)
 //   DIR/splits/{train,val,test}_files.txt
@@ -44,6 +46,13 @@ struct TinyCityOptions {
   // Worker threads, each rendering and encoding whole frames; 0 = all hardware threads.
   // Default: 0.
   int threads = 0;
+  // Also render the right camera of a KITTI stereo pair (image_03 and its depth), 0.54 m to
+  // the right of image_02 with the same intrinsics; doubles the rendering time. Default: true.
+  bool stereo = true;
+  // Sides listed in the train and val split files: "l", or "lr" for both cameras (as
+  // Monodepth2's own KITTI splits do; needs `stereo`). Test lines are always "l", the Eigen
+  // convention. Default: "l".
+  std::string split_sides = "l";
   // Share of sequences held out for testing (at least one when there are two or more).
   // Default: 0.2.
   double test_fraction = 0.2;
@@ -56,6 +65,7 @@ struct TinyCitySummary {
   std::vector<std::string> folders;  // "<date>/<drive folder>" per sequence
   std::vector<kitti::SplitEntry> train, val, test;
   int frames_written = 0;
+  int images_written = 0;     // colour images: frames, or 2 x frames with stereo
   double render_seconds = 0;  // wall time spent rendering + encoding + writing frames
 };
 

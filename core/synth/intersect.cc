@@ -7,27 +7,25 @@ Vec3 BoxNormal(int axis, Vec3 d) {
   if (axis == 1) return V(0, d.y > 0 ? -1.f : 1.f, 0);
   return V(0, 0, d.z > 0 ? -1.f : 1.f);
 }
-}  // namespace
 
-bool IntersectObject(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* hit) {
+// The object's parts. kAny: any hit in (t_min, ∞) is enough (shadow rays), *hit is unused.
+template <bool kAny>
+bool Parts(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* hit) {
   const Object& ob = s.objects[i];
-  float te;
-  int ax;
-  if (!RayBox(o, inv_d, ob.box, t_min, hit->t, &te, &ax)) {
-    // Rays that start inside the bounds (shadow rays leaving a surface) still need testing.
-    const bool inside = o.x > ob.box.lo.x && o.x < ob.box.hi.x && o.y > ob.box.lo.y && o.y < ob.box.hi.y &&
-                        o.z > ob.box.lo.z && o.z < ob.box.hi.z;
-    if (!inside) return false;
-  }
+  float t_max = kAny ? 1e30f : hit->t;
   bool found = false;
   float t;
   Vec3 n;
+  int ax;
+  // Records a hit of `surf`; true when the search can stop.
   auto take = [&](Surface surf) {
-    hit->t = t;
+    found = true;
+    if (kAny) return true;
+    t_max = hit->t = t;
     hit->n = n;
     hit->surface = surf;
     hit->index = i;
-    found = true;
+    return false;
   };
   switch (ob.kind) {
     case ObjectKind::kCar: {
@@ -36,36 +34,55 @@ bool IntersectObject(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_
       const bool van = ob.box.hi.y > 1.7f;
       const float c0 = van ? cz - hl + 0.1f : cz - hl * 0.5f, c1 = van ? cz + hl * 0.45f : cz + hl * 0.35f;
       const Aabb cabin = {V(cx - hw * 0.88f, ob.height - 0.01f, c0), V(cx + hw * 0.88f, ob.box.hi.y, c1)};
-      if (RayBox(o, inv_d, body, t_min, hit->t, &t, &ax)) {
+      if (RayBox(o, inv_d, body, t_min, t_max, &t, &ax)) {
         n = BoxNormal(ax, d);
-        take(Surface::kCarBody);
+        if (take(Surface::kCarBody)) return true;
       }
-      if (RayBox(o, inv_d, cabin, t_min, hit->t, &t, &ax)) {
+      if (RayBox(o, inv_d, cabin, t_min, t_max, &t, &ax)) {
         n = BoxNormal(ax, d);
-        take(Surface::kCarGlass);
+        if (take(Surface::kCarGlass)) return true;
       }
       for (float wz : {cz - hl * 0.68f, cz + hl * 0.68f})
-        if (RayCylinderX(o, d, 0.32f, wz, 0.32f, cx - hw + 0.04f, cx + hw - 0.04f, t_min, hit->t, &t, &n))
-          take(Surface::kWheel);
+        if (RayCylinderX(o, d, 0.32f, wz, 0.32f, cx - hw + 0.04f, cx + hw - 0.04f, t_min, t_max, &t, &n) &&
+            take(Surface::kWheel))
+          return true;
       break;
     }
     case ObjectKind::kTree:
-      if (RayEllipsoid(o, d, V(ob.center.x, ob.width, ob.center.z), ob.length, 0.85f, t_min, hit->t, &t, &n))
-        take(Surface::kFoliage);
-      if (RayCylinderY(o, d, ob.center.x, ob.center.z, ob.height, 0, ob.width, t_min, hit->t, &t, &n))
-        take(Surface::kTrunk);
+      if (RayEllipsoid(o, d, V(ob.center.x, ob.width, ob.center.z), ob.length, 0.85f, t_min, t_max, &t, &n) &&
+          take(Surface::kFoliage))
+        return true;
+      if (RayCylinderY(o, d, ob.center.x, ob.center.z, ob.height, 0, ob.width, t_min, t_max, &t, &n) &&
+          take(Surface::kTrunk))
+        return true;
       break;
     case ObjectKind::kPole:
-      if (RayCylinderY(o, d, ob.center.x, ob.center.z, ob.width, 0, ob.length, t_min, hit->t, &t, &n))
-        take(Surface::kPole);
+      if (RayCylinderY(o, d, ob.center.x, ob.center.z, ob.width, 0, ob.length, t_min, t_max, &t, &n) &&
+          take(Surface::kPole))
+        return true;
       break;
     case ObjectKind::kBush:
-      if (RayEllipsoid(o, d, V(ob.center.x, ob.width, ob.center.z), ob.length, 0.8f, t_min, hit->t, &t, &n))
-        take(Surface::kFoliage);
+      if (RayEllipsoid(o, d, V(ob.center.x, ob.width, ob.center.z), ob.length, 0.8f, t_min, t_max, &t, &n) &&
+          take(Surface::kFoliage))
+        return true;
       break;
   }
-  (void)te;
   return found;
+}
+
+}  // namespace
+
+bool IntersectObject(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* hit) {
+  if (!ObjectBoundsAdmit(s.objects[i].box, o, inv_d, t_min, hit->t)) return false;
+  return Parts<false>(s, i, o, d, inv_d, t_min, hit);
+}
+
+bool IntersectObjectParts(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* hit) {
+  return Parts<false>(s, i, o, d, inv_d, t_min, hit);
+}
+
+bool ObjectPartsBlock(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min) {
+  return Parts<true>(s, i, o, d, inv_d, t_min, nullptr);
 }
 
 }  // namespace scat::synth

@@ -6,6 +6,8 @@
 // untouched. Thread-safe: pure functions.
 #pragma once
 
+#include <algorithm>
+
 #include "core/synth/scene.h"
 
 namespace scat::synth {
@@ -101,7 +103,32 @@ inline bool RayCylinderX(Vec3 o, Vec3 d, float cy, float cz, float r, float x0, 
   return hit;
 }
 
+// Entry and exit distances of the ray's line through the box (slab test; tn > tf: missed).
+inline void BoxSpan(Vec3 o, Vec3 inv_d, const Aabb& b, float* tn, float* tf) {
+  float t0 = (b.lo.x - o.x) * inv_d.x, t1 = (b.hi.x - o.x) * inv_d.x;
+  float n = std::min(t0, t1), f = std::max(t0, t1);
+  t0 = (b.lo.y - o.y) * inv_d.y, t1 = (b.hi.y - o.y) * inv_d.y;
+  n = std::max(n, std::min(t0, t1)), f = std::min(f, std::max(t0, t1));
+  t0 = (b.lo.z - o.z) * inv_d.z, t1 = (b.hi.z - o.z) * inv_d.z;
+  *tn = std::max(n, std::min(t0, t1));
+  *tf = std::min(f, std::max(t0, t1));
+}
+
+// Whether an object with bounds `b` can have a hit in (t_min, t_max): the segment meets the
+// box, entering it after t_min or starting inside it (shadow rays leaving a surface).
+inline bool ObjectBoundsAdmit(const Aabb& b, Vec3 o, Vec3 inv_d, float t_min, float t_max) {
+  float tn, tf;
+  BoxSpan(o, inv_d, b, &tn, &tf);
+  if (!(tn <= tf && tf > t_min && tn < t_max)) return false;
+  return tn > t_min || (o.x > b.lo.x && o.x < b.hi.x && o.y > b.lo.y && o.y < b.hi.y && o.z > b.lo.z && o.z < b.hi.z);
+}
+
 // Nearest hit of object `i` with t in (t_min, hit->t); updates *hit. inv_d = 1 / d.
 bool IntersectObject(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* hit);
+// The same without the bounds test. REQUIRES: ObjectBoundsAdmit(box, o, inv_d, t_min, hit->t).
+bool IntersectObjectParts(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* hit);
+// Whether object `i` has any hit with t > t_min (shadow rays: no nearest hit, no normal).
+// REQUIRES: ObjectBoundsAdmit(box, o, inv_d, t_min, 1e30f).
+bool ObjectPartsBlock(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min);
 
 }  // namespace scat::synth

@@ -28,7 +28,15 @@ inline float SmoothStep(float e0, float e1, float x) {
   float t = Clamp01((x - e0) / (e1 - e0));
   return t * t * (3 - 2 * t);
 }
-inline float Fract(float v) { return v - std::floor(v); }
+// std::floor without SSE4.1's roundss (baseline x86-64 expands floorf to a long sequence):
+// the same value for every input except that -0 becomes +0, which nothing here can tell
+// apart. |v| >= 2^23 is integral already; NaN and infinities pass through.
+inline float Floor(float v) {
+  if (!(std::fabs(v) < 8388608.0f)) return v;
+  const float t = static_cast<float>(static_cast<int32_t>(v));
+  return t > v ? t - 1.0f : t;
+}
+inline float Fract(float v) { return v - Floor(v); }
 
 // 32-bit integer hash (lowbias32).
 inline uint32_t Hash(uint32_t x) {
@@ -49,7 +57,7 @@ inline float Rand2(int32_t x, int32_t y, uint32_t seed) { return HashUnit(Hash2(
 // Value noise in [0, 1], lattice period 1, smooth (C1) interpolation. `period` > 0 makes it
 // tile with that many cells (for textures that wrap).
 inline float ValueNoise(float x, float y, uint32_t seed, int period = 0) {
-  float fx = std::floor(x), fy = std::floor(y);
+  float fx = Floor(x), fy = Floor(y);
   int32_t ix = static_cast<int32_t>(fx), iy = static_cast<int32_t>(fy);
   float tx = x - fx, ty = y - fy;
   tx = tx * tx * (3 - 2 * tx);

@@ -22,6 +22,7 @@ struct Camera {
   Vec3 o, r, down, f;
   float fx, fy, cx, cy;
   int w, h, tx, ty;
+  std::vector<Vec3> col_r;  // per column u: r · (u - cx) / fx, the ray's horizontal part
 };
 
 // Conservative pixel rectangle of a box's part in front of the near plane; false when hidden.
@@ -161,18 +162,6 @@ void TraceStatic(const Scene& s, Vec3 o, Vec3 d, Hit* h) {
   if (tw > 0 && tw < h->t) *h = {tw, V(0, 0, d.z > 0 ? -1.f : 1.f), Surface::kSideWall, hb, side};
 }
 
-// Whether the ray segment (t_min, t_max) meets the box at all (also from inside): the cheap
-// rejection before the exact object test.
-inline bool SegmentMeetsBox(Vec3 o, Vec3 inv, const Aabb& b, float t_min, float t_max) {
-  float t0 = (b.lo.x - o.x) * inv.x, t1 = (b.hi.x - o.x) * inv.x;
-  float tn = std::min(t0, t1), tf = std::max(t0, t1);
-  t0 = (b.lo.y - o.y) * inv.y, t1 = (b.hi.y - o.y) * inv.y;
-  tn = std::max(tn, std::min(t0, t1)), tf = std::min(tf, std::max(t0, t1));
-  t0 = (b.lo.z - o.z) * inv.z, t1 = (b.hi.z - o.z) * inv.z;
-  tn = std::max(tn, std::min(t0, t1)), tf = std::min(tf, std::max(t0, t1));
-  return tn <= tf && tf > t_min && tn < t_max;
-}
-
 bool Shadowed(const Scene& s, Vec3 p, Vec3 inv_l, const uint16_t* casters, int n_casters) {
   const Vec3 L = s.sun_dir;
   if (std::fabs(L.x) > 1e-6f) {
@@ -188,58 +177,76 @@ bool Shadowed(const Scene& s, Vec3 p, Vec3 inv_l, const uint16_t* casters, int n
       }
     }
   }
-  for (int k = 0; k < n_casters; ++k) {
-    if (!SegmentMeetsBox(p, inv_l, s.objects[casters[k]].box, 1e-3f, 1e30f)) continue;
-    Hit h;
-    if (IntersectObject(s, casters[k], p, L, inv_l, 1e-3f, &h)) return true;
-  }
+  for (int k = 0; k < n_casters; ++k)
+    if (ObjectBoundsAdmit(s.objects[casters[k]].box, p, inv_l, 1e-3f, 1e30f) &&
+        ObjectPartsBlock(s, casters[k], p, L, inv_l, 1e-3f))
+      return true;
   return false;
 }
 
-void RenderTileRow(const Scene& s, const Camera& c, const TileLists& prim, const TileLists& shad, int ty,
-                   RenderedFrame* out) {
+// One row of pixels. Every pixel is a pure function of the scene and the camera, so rows
+// can be rendered in any order, by any thread.
+void RenderRow(const Scene& s, const Camera& c, const TileLists& prim, const TileLists& shad, int v,
+               RenderedFrame* out) {
   const float max_depth = s.options.max_depth_m;
   const Vec3 inv_l = V(1.0f / s.sun_dir.x, 1.0f / s.sun_dir.y, 1.0f / s.sun_dir.z);
+  uint8_t* bgr = out->bgr.ptr<uint8_t>(v);
+  float* depth = out->depth.ptr<float>(v);
+  uint8_t* label = out->label.ptr<uint8_t>(v);
+  const float b = (v - c.cy) / c.fy;
+  const Vec3 row_d = c.down * b;
+  const int ty = v / kTile;
   for (int tx = 0; tx < c.tx; ++tx) {
     const int tile = ty * c.tx + tx;
     const uint16_t* objs = prim.items.data() + prim.start[tile];
     const int n_objs = static_cast<int>(prim.start[tile + 1] - prim.start[tile]);
     const uint16_t* casters = shad.items.data() + shad.start[tile];
     const int n_casters = static_cast<int>(shad.start[tile + 1] - shad.start[tile]);
-    const int v_end = std::min(c.h, (ty + 1) * kTile), u_end = std::min(c.w, (tx + 1) * kTile);
-    for (int v = ty * kTile; v < v_end; ++v) {
-      uint8_t* bgr = out->bgr.ptr<uint8_t>(v);
-      float* depth = out->depth.ptr<float>(v);
-      uint8_t* label = out->label.ptr<uint8_t>(v);
-      const float b = (v - c.cy) / c.fy;
-      for (int u = tx * kTile; u < u_end; ++u) {
-        const float a = (u - c.cx) / c.fx;
-        const Vec3 d = c.r * a + c.down * b + c.f;
-        Hit h;
-        TraceStatic(s, c.o, d, &h);
-        if (n_objs > 0) {
-          const Vec3 inv = V(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
-          for (int k = 0; k < n_objs; ++k)
-            if (SegmentMeetsBox(c.o, inv, s.objects[objs[k]].box, kNear, h.t)) IntersectObject(s, objs[k], c.o, d, inv, kNear, &h);
-        }
-        const float len = Length(d);
-        const Vec3 dn = d * (1.0f / len);
-        Vec3 col;
-        if (h.surface == Surface::kSky) {
-          col = SkyColor(s, dn);
-          depth[u] = 0;
-        } else {
-          const Vec3 p = c.o + d * h.t;
-          const float cosv = std::max(0.05f, std::fabs(Dot(dn, h.n)));
-          const float fp = h.t * len / c.fx / std::sqrt(cosv);
-          float vis = 0;
-          if (Dot(h.n, s.sun_dir) > 0) vis = Shadowed(s, p + h.n * 2e-3f, inv_l, casters, n_casters) ? 0.0f : 1.0f;
-          col = ApplyHaze(s, ShadeHit(s, h, p, dn, fp, vis), h.t * len);
-          depth[u] = h.t <= max_depth ? h.t : 0.0f;
-        }
-        label[u] = static_cast<uint8_t>(h.surface);
-        ToneMap(s, col, bgr + 3 * u);
+    const int u0 = tx * kTile, n = std::min(c.w, u0 + kTile) - u0;
+    // Three passes over the tile's pixels (primary hits, shadow rays, shading) rather than
+    // one: the same arithmetic, but each pass's iterations are short and independent, so the
+    // CPU overlaps neighbouring pixels instead of waiting on one pixel's long chain.
+    Vec3 dirs[kTile];
+    Hit hits[kTile];
+    float vis[kTile];
+    for (int i = 0; i < n; ++i) {
+      const Vec3 d = dirs[i] = c.col_r[u0 + i] + row_d + c.f;
+      Hit& h = hits[i];
+      TraceStatic(s, c.o, d, &h);
+      if (n_objs > 0) {
+        const Vec3 inv = V(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
+        for (int k = 0; k < n_objs; ++k)
+          if (ObjectBoundsAdmit(s.objects[objs[k]].box, c.o, inv, kNear, h.t))
+            IntersectObjectParts(s, objs[k], c.o, d, inv, kNear, &h);
       }
+    }
+    for (int i = 0; i < n; ++i) {
+      const Hit& h = hits[i];
+      vis[i] = 0;
+      if (h.surface != Surface::kSky && Dot(h.n, s.sun_dir) > 0) {
+        const Vec3 p = c.o + dirs[i] * h.t;
+        vis[i] = Shadowed(s, p + h.n * 2e-3f, inv_l, casters, n_casters) ? 0.0f : 1.0f;
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      const int u = u0 + i;
+      const Vec3 d = dirs[i];
+      const Hit& h = hits[i];
+      const float len = Length(d);
+      const Vec3 dn = d * (1.0f / len);
+      Vec3 col;
+      if (h.surface == Surface::kSky) {
+        col = SkyColor(s, dn);
+        depth[u] = 0;
+      } else {
+        const Vec3 p = c.o + d * h.t;
+        const float cosv = std::max(0.05f, std::fabs(Dot(dn, h.n)));
+        const float fp = h.t * len / c.fx / std::sqrt(cosv);
+        col = ApplyHaze(s, ShadeHit(s, h, p, dn, fp, vis[i]), h.t * len);
+        depth[u] = h.t <= max_depth ? h.t : 0.0f;
+      }
+      label[u] = static_cast<uint8_t>(h.surface);
+      ToneMap(s, col, bgr + 3 * u);
     }
   }
 }
@@ -260,6 +267,8 @@ RenderedFrame Renderer::RenderAt(const CameraState& cam) const {
   c.cx = static_cast<float>(s.cx), c.cy = static_cast<float>(s.cy);
   c.w = s.options.width, c.h = s.options.height;
   c.tx = (c.w + kTile - 1) / kTile, c.ty = (c.h + kTile - 1) / kTile;
+  c.col_r.resize(c.w);
+  for (int u = 0; u < c.w; ++u) c.col_r[u] = c.r * ((u - c.cx) / c.fx);
   TileLists prim, shad;
   BinObjects(s, c, false, &prim);
   BinObjects(s, c, true, &shad);
@@ -269,10 +278,12 @@ RenderedFrame Renderer::RenderAt(const CameraState& cam) const {
   out.depth.create(c.h, c.w, CV_32FC1);
   out.label.create(c.h, c.w, CV_8UC1);
   int threads = options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, c.ty);
+  threads = std::clamp(threads, 1, c.h);
+  // Rows handed out one at a time: fine enough that no worker idles at the end of a frame
+  // (sky rows are far cheaper than road rows).
   std::atomic<int> next{0};
   auto work = [&] {
-    for (int ty; (ty = next.fetch_add(1)) < c.ty;) RenderTileRow(s, c, prim, shad, ty, &out);
+    for (int v; (v = next.fetch_add(1, std::memory_order_relaxed)) < c.h;) RenderRow(s, c, prim, shad, v, &out);
   };
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(work);

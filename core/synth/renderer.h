@@ -7,7 +7,7 @@
 // tests only the few objects that can matter to it. The street's planes (road, kerbs,
 // pavements, façades and the side walls above lower roofs) are intersected analytically.
 //
-// Rows of tiles are shared between `threads` workers; every pixel is a pure function of the
+// Rows of pixels are shared between `threads` workers; every pixel is a pure function of the
 // scene and the camera, so the output does not depend on the thread count.
 // Ownership: a Renderer borrows the Scene, which must outlive it. Render() is const and
 // thread-safe.

@@ -233,6 +233,13 @@ StatusOr<Scene> GenerateScene(const SceneOptions& options, uint64_t seed) {
   return s;
 }
 
+CameraState RightCamera(const CameraState& left, float baseline_m) {
+  CameraState r = left;
+  r.x += baseline_m * std::cos(left.yaw);  // the renderer's right axis is (cos yaw, 0, -sin yaw)
+  r.z -= baseline_m * std::sin(left.yaw);
+  return r;
+}
+
 kitti::Mat34 CameraToStreet(const CameraState& c) {
   const double cs = std::cos(static_cast<double>(c.yaw)), sn = std::sin(static_cast<double>(c.yaw));
   return {cs, 0, sn, c.x, 0, -1, 0, c.y, -sn, 0, cs, c.z};

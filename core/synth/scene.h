@@ -142,6 +142,14 @@ struct Scene {
 Status ValidateSceneOptions(const SceneOptions& o);
 StatusOr<Scene> GenerateScene(const SceneOptions& options, uint64_t seed);
 
+// KITTI's stereo baseline: the right colour camera (image_03) sits this far to the right of
+// the left one (image_02), same orientation and intrinsics.
+inline constexpr float kStereoBaselineM = 0.54f;
+
+// The right camera of the stereo pair whose left camera is `left`: moved `baseline_m` along
+// the left camera's x axis (right), same height and yaw.
+CameraState RightCamera(const CameraState& left, float baseline_m = kStereoBaselineM);
+
 // Camera-to-street rigid transform of a camera state, with KITTI camera axes: columns are
 // the street-frame images of camera x (right), y (down), z (forward); last column the centre.
 kitti::Mat34 CameraToStreet(const CameraState& c);

@@ -2,6 +2,9 @@
 
 #include <array>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace scat::synth {
 namespace {
@@ -34,7 +37,7 @@ Vec3 Road(const Scene& s, Vec3 p, float fp) {
   a = a * (0.8f + 0.2f * SmoothStep(0.05f, 0.35f, gutter));
   float paint = 0;
   const float cycle = s.dash_len + s.dash_gap;
-  const float zc = p.z - std::floor(p.z / cycle) * cycle;
+  const float zc = p.z - Floor(p.z / cycle) * cycle;
   const float e = std::max(fp, 0.004f);
   const float dash = SmoothStep(-e, e, zc) * (1.0f - SmoothStep(s.dash_len - e, s.dash_len + e, zc));
   paint = std::max(paint, Band(p.x, 0, 0.06f, fp) * dash);
@@ -81,7 +84,7 @@ Mat Facade(const Scene& s, const Building& b, Vec3 p, Vec3 dn, Vec3 n, float fp)
     const float y0 = b.ground_floor_h + floor * b.floor_h;
     const int cols = static_cast<int>((width - 1.0f) / b.win_spacing);
     const float margin = (width - cols * b.win_spacing) * 0.5f;
-    const int j = static_cast<int>(std::floor((u - margin) / b.win_spacing));
+    const int j = static_cast<int>(Floor((u - margin) / b.win_spacing));
     if (cols > 0 && j >= 0 && j < cols) {
       wl = margin + j * b.win_spacing + (b.win_spacing - b.win_w) * 0.5f;
       wr = wl + b.win_w;
@@ -264,6 +267,17 @@ void ToneMap(const Scene& s, Vec3 c, uint8_t* bgr) {
     return t;
   }();
   const float k = s.exposure;
+#if defined(__SSE2__)
+  // The three channels at once; sqrtps is correctly rounded like sqrtss, so the result is
+  // identical to the scalar path below.
+  const __m128 x = _mm_max_ps(_mm_mul_ps(_mm_set_ps(0.0f, c.x, c.y, c.z), _mm_set1_ps(k)), _mm_setzero_ps());
+  const __m128 r = _mm_min_ps(_mm_mul_ps(_mm_sqrt_ps(x), _mm_set1_ps(1024.0f)), _mm_set1_ps(2047.0f));
+  alignas(16) int32_t i[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(i), _mm_cvttps_epi32(r));
+  bgr[0] = lut[i[0]];
+  bgr[1] = lut[i[1]];
+  bgr[2] = lut[i[2]];
+#else
   auto q = [&](float v) {
     const float r = std::sqrt(std::max(0.0f, v * k)) * 1024.0f;
     return lut[r >= 2047.0f ? 2047 : static_cast<int>(r)];
@@ -271,6 +285,7 @@ void ToneMap(const Scene& s, Vec3 c, uint8_t* bgr) {
   bgr[0] = q(c.z);
   bgr[1] = q(c.y);
   bgr[2] = q(c.x);
+#endif
 }
 
 }  // namespace scat::synth

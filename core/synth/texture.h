@@ -39,6 +39,9 @@ class Texture {
 
   std::vector<Level> levels_;
   float inv_texel_ = 1;  // level-0 texels per metre
+  // 1 / level-0 size (exact: sizes are powers of two), and 2^-i per level.
+  float inv_w0_ = 1, inv_h0_ = 1;
+  std::vector<float> level_scale_;
 };
 
 }  // namespace scat::synth

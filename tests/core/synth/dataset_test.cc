@@ -57,6 +57,15 @@ TEST(DatasetTest, LayoutCalibrationDepthPosesAndSplitsReadBack) {
   EXPECT_NEAR(n->fy, 1.92, 1e-6);
   EXPECT_NEAR(n->cx, 0.5, 1e-6);
   EXPECT_TRUE(kitti::ReadVeloToCam(kitti::VeloToCamPath(dir.path(), "2000_01_01")).ok());
+  // The right camera: same intrinsics, KITTI's -fx·baseline term in P_rect_03.
+  const auto& p2 = cam->cameras.at(2).P_rect;
+  const auto& p3 = cam->cameras.at(3).P_rect;
+  for (int i : {0, 2, 5, 6}) EXPECT_DOUBLE_EQ(p3[i], p2[i]);
+  EXPECT_DOUBLE_EQ(p2[3], 0.0);
+  EXPECT_NEAR(p3[3], -p2[0] * 0.54, 1e-6 * p2[0]);
+  auto n3 = kitti::NormalizedIntrinsicsOf(cam->cameras.at(3));
+  ASSERT_TRUE(n3.ok());
+  EXPECT_NEAR(n3->fx, 0.58, 1e-6);
 
   auto train = kitti::ReadSplitFile(dir / "splits/train_files.txt");
   auto val = kitti::ReadSplitFile(dir / "splits/val_files.txt");
@@ -83,9 +92,21 @@ TEST(DatasetTest, LayoutCalibrationDepthPosesAndSplitsReadBack) {
       EXPECT_LT(mx, 250.5);
     }
   for (const auto& folder : sum->folders) {
-    auto frames = kitti::ListFrames(dir.path(), folder);
-    ASSERT_TRUE(frames.ok());
-    EXPECT_EQ(*frames, (std::vector<int>{0, 1, 2, 3}));
+    for (char side : {'l', 'r'}) {
+      auto frames = kitti::ListFrames(dir.path(), folder, side);
+      ASSERT_TRUE(frames.ok()) << side;
+      EXPECT_EQ(*frames, (std::vector<int>{0, 1, 2, 3})) << side;
+    }
+    // image_03 is a different view of the same street, with its own depth.
+    auto l = ReadImage(kitti::ImagePath(dir.path(), folder, 1, 'l'));
+    auto r = ReadImage(kitti::ImagePath(dir.path(), folder, 1, 'r'));
+    auto dr = ReadDepthPng(kitti::DepthGtPath(dir.path(), folder, 1, 'r'));
+    ASSERT_TRUE(l.ok() && r.ok() && dr.ok());
+    EXPECT_GT(cv::norm(*l, *r, cv::NORM_L1) / l->total(), 1.0);
+    double mx;
+    cv::minMaxLoc(*dr, nullptr, &mx);
+    EXPECT_GT(mx, 1.0);
+    EXPECT_TRUE(fs::exists(dir / (folder + "/image_03/timestamps.txt")));
     auto poses = kitti::ReadPoses(kitti::PosesPath(dir.path(), folder));
     ASSERT_TRUE(poses.ok()) << poses.status();
     ASSERT_EQ(poses->size(), 4u);
@@ -110,7 +131,8 @@ TEST(DatasetTest, SameSeedGivesByteIdenticalFilesWhateverTheThreads) {
   other.seed = 8;
   ASSERT_TRUE(WriteTinyCity(other).ok());
   const auto fa = AllFiles(a.path()), fb = AllFiles(b.path()), fc = AllFiles(c.path());
-  EXPECT_EQ(fa.size(), 3u * (4 * 2 + 3) + 2 + 3);
+  // Per drive: 4 frames x (image, depth) x 2 cameras, poses, scene.json, 2 timestamps.
+  EXPECT_EQ(fa.size(), 3u * (4 * 2 * 2 + 4) + 2 + 3);
   EXPECT_TRUE(fa == fb);
   const std::string img = kitti::ImagePath("", kitti::DriveFolder("2000_01_01", 1), 2).substr(1);
   ASSERT_TRUE(fa.count(img) && fc.count(img));
@@ -135,6 +157,29 @@ TEST(DatasetTest, SplitsHoldOutWholeDrives) {
   EXPECT_EQ(one.train.size(), 16u);
 }
 
+TEST(DatasetTest, MonoOnlyAndBothSidesInSplits) {
+  TempDir mono, both;
+  TinyCityOptions o = Tiny(mono.path(), 2);
+  o.stereo = false;
+  auto sum = WriteTinyCity(o);
+  ASSERT_TRUE(sum.ok()) << sum.status();
+  EXPECT_EQ(sum->images_written, 3 * 4);
+  EXPECT_FALSE(fs::exists(mono / (sum->folders[0] + "/image_03")));
+  o.split_sides = "lr";
+  EXPECT_EQ(WriteTinyCity(o).status().code(), StatusCode::kInvalidArgument) << "lr needs the right camera";
+  o = Tiny(both.path(), 2);
+  o.split_sides = "lr";
+  sum = WriteTinyCity(o);
+  ASSERT_TRUE(sum.ok()) << sum.status();
+  EXPECT_EQ(sum->images_written, 2 * 3 * 4);
+  ASSERT_EQ(sum->train.size(), 8u);  // frames 1, 2 of two training drives, l and r
+  EXPECT_EQ(sum->train[0].side, 'l');
+  EXPECT_EQ(sum->train[1].side, 'r');
+  EXPECT_EQ(sum->train[1].frame, sum->train[0].frame);
+  for (const auto& e : sum->test) EXPECT_EQ(e.side, 'l');
+  for (const auto& e : sum->train) EXPECT_TRUE(fs::exists(kitti::ImagePath(both.path(), e.folder, e.frame, e.side)));
+}
+
 TEST(DatasetTest, ScatSynthBinaryWritesADataset) {
   const std::string bin = scat::testing::BinDir() + "/scat-synth";
   if (!fs::exists(bin)) GTEST_SKIP() << bin << " not built";
@@ -146,8 +191,15 @@ TEST(DatasetTest, ScatSynthBinaryWritesADataset) {
   auto test = kitti::ReadSplitFile(dir / "splits/test_files.txt");
   ASSERT_TRUE(test.ok());
   EXPECT_EQ(test->size(), 3u);
+  EXPECT_TRUE(fs::exists(kitti::ImagePath(dir.path(), kitti::DriveFolder("2000_01_01", 2), 2, 'r')));
   const std::string bad = bin + " --output " + dir.path() + "/x --frames 2 > /dev/null 2>&1";
   EXPECT_NE(std::system(bad.c_str()), 0);
+  TempDir mono;
+  const std::string no_stereo = bin + " --output " + mono.path() + " --sequences 1 --frames 3 --width 48 --height 24 --no-stereo > " +
+                                mono.path() + "/log.txt 2>&1";
+  ASSERT_EQ(std::system(no_stereo.c_str()), 0) << *ReadFile(mono / "log.txt");
+  EXPECT_TRUE(fs::exists(kitti::ImagePath(mono.path(), kitti::DriveFolder("2000_01_01", 1), 2, 'l')));
+  EXPECT_FALSE(fs::exists(kitti::ImagePath(mono.path(), kitti::DriveFolder("2000_01_01", 1), 2, 'r')));
 }
 
 }  // namespace

@@ -81,5 +81,43 @@ TEST(ReprojectionTest, TrueDepthAndPoseExplainTheNextFrame) {
   }
 }
 
+// The right camera (image_03): warping it into the left one with the left depth and the
+// stereo transform (left camera -> right camera: x - 0.54 m, as Monodepth2's stereo frame
+// "s" uses it) explains the left image; no baseline or the mirrored one does not.
+TEST(ReprojectionTest, RightCameraIsTheStereoPartnerAtKittiBaseline) {
+  SceneOptions o;
+  o.frames = 6;
+  o.lookahead_m = 150;
+  auto s = GenerateScene(o, 3);
+  ASSERT_TRUE(s.ok());
+  const Renderer r(&*s);
+  const CameraState left = s->trajectory[4];
+  const RenderedFrame a = r.RenderAt(left), b = r.RenderAt(RightCamera(left));
+  Pair p;
+  p.target = ImageTensor(a.bgr);
+  p.source = ImageTensor(b.bgr);
+  p.depth = DepthTensor(a.depth);
+  NormalizedIntrinsics n;
+  p.K = IntrinsicsMatrix(n, o.width, o.height).unsqueeze(0);
+  p.inv_K = torch::inverse(p.K);
+  auto stereo = [](float x) {
+    auto T = torch::eye(4).unsqueeze(0);
+    T[0][0][3] = x;
+    return T;
+  };
+  p.T = stereo(-kStereoBaselineM);
+  auto grid = Project3D(BackprojectDepth(p.depth, p.inv_K), p.K, p.T, o.height, o.width);
+  p.valid = (p.depth > 0).logical_and((grid.abs() <= 1).all(-1).unsqueeze(1)).to(torch::kFloat32);
+  ASSERT_GT(p.valid.mean().item<double>(), 0.5);
+  const double truth = L1(p, p.depth, p.T), none = L1(p, p.depth, stereo(0)),
+               mirrored = L1(p, p.depth, stereo(kStereoBaselineM)), half = L1(p, p.depth * 0.5, p.T);
+  std::printf("stereo: L1 true %.4f | no baseline %.4f, mirrored %.4f, depth x0.5 %.4f\n", truth, none, mirrored, half);
+  EXPECT_LT(truth, 0.02);
+  for (double wrong : {none, mirrored, half}) EXPECT_LT(truth * 2.5, wrong);
+  // Same height and orientation: the flat road's depth is the same in both cameras' rows.
+  EXPECT_FLOAT_EQ(RightCamera(left).y, left.y);
+  EXPECT_FLOAT_EQ(RightCamera(left).yaw, left.yaw);
+}
+
 }  // namespace
 }  // namespace scat::synth
