@@ -62,6 +62,12 @@ void BuildBuildings(const SceneOptions& o, Rng& rng, Scene* s) {
       b.win_h = U(rng, 1.2f, 1.8f);
       b.win_spacing = U(rng, std::max(b.win_w + 0.8f, 2.2f), 3.8f);
       b.seed = static_cast<uint32_t>(rng.Next());
+      const float width = b.z1 - b.z0;
+      b.patch_u = static_cast<float>(b.seed % 97u) * 0.37f;
+      b.bays = std::max(1, static_cast<int>(width / 4.5f));
+      b.bay_w = width / b.bays;
+      b.win_cols = static_cast<int>((width - 1.0f) / b.win_spacing);
+      b.win_margin = (width - b.win_cols * b.win_spacing) * 0.5f;
       s->max_building_h = std::max(s->max_building_h, b.height);
       z = b.z1;
       list.push_back(b);

@@ -89,6 +89,11 @@ struct Building {
   float ground_floor_h = 4, floor_h = 3, win_w = 1.2f, win_h = 1.5f, win_spacing = 2.8f;
   Vec3 frame_color;
   uint32_t seed = 0;
+  // Derived from the fields above by GenerateScene (per-building constants of the façade
+  // layout, so shading does not recompute them per pixel): texture patch offset, ground-
+  // floor bays and their width, upper-floor window columns and the margin beside them.
+  float patch_u = 0, bay_w = 0, win_margin = 0;
+  int bays = 1, win_cols = 0;
 };
 
 // Camera position on the trajectory, street frame.

@@ -61,17 +61,19 @@ Vec3 Pavement(const Scene& s, Vec3 p, float fp) {
 
 Mat Facade(const Scene& s, const Building& b, Vec3 p, Vec3 dn, Vec3 n, float fp) {
   Mat m;
-  const float u = p.z - b.z0, y = p.y, width = b.z1 - b.z0;
-  const float tu = u + static_cast<float>(b.seed % 97u) * 0.37f;  // each building its own patch
-  m.albedo = (b.material == 0 ? s.brick->Sample(tu, y, fp) : s.plaster->Sample(tu, y, fp)) * b.tint;
-  if (y < 0.45f) m.albedo = s.paving->Sample(u, y * 2, fp) * V(0.75f, 0.74f, 0.72f);  // plinth
+  const float u = p.z - b.z0, y = p.y;
+  const float tu = u + b.patch_u;  // each building its own patch
+  if (y < 0.45f)
+    m.albedo = s.paving->Sample(u, y * 2, fp) * V(0.75f, 0.74f, 0.72f);  // plinth
+  else
+    m.albedo = (b.material == 0 ? s.brick->Sample(tu, y, fp) : s.plaster->Sample(tu, y, fp)) * b.tint;
   if (y > b.height - 0.5f) m.albedo = m.albedo * 0.7f + b.frame_color * 0.15f;     // cornice
   float wl = 0, wr = 0, wb = 0, wt = 0;  // window rectangle in façade coordinates
   uint32_t wid = 0;
   bool door = false;
   if (y < b.ground_floor_h) {
-    const int bays = std::max(1, static_cast<int>(width / 4.5f));
-    const float bw = width / bays;
+    const int bays = b.bays;
+    const float bw = b.bay_w;
     const int k = std::min(bays - 1, static_cast<int>(u / bw));
     wid = Hash2(k, -1, b.seed);
     door = (wid & 3u) == 0;
@@ -82,8 +84,8 @@ Mat Facade(const Scene& s, const Building& b, Vec3 p, Vec3 dn, Vec3 n, float fp)
   } else if (y < b.height - 0.8f) {
     const int floor = static_cast<int>((y - b.ground_floor_h) / b.floor_h);
     const float y0 = b.ground_floor_h + floor * b.floor_h;
-    const int cols = static_cast<int>((width - 1.0f) / b.win_spacing);
-    const float margin = (width - cols * b.win_spacing) * 0.5f;
+    const int cols = b.win_cols;
+    const float margin = b.win_margin;
     const int j = static_cast<int>(Floor((u - margin) / b.win_spacing));
     if (cols > 0 && j >= 0 && j < cols) {
       wl = margin + j * b.win_spacing + (b.win_spacing - b.win_w) * 0.5f;
