@@ -1,27 +1,31 @@
-// bench-train-step: training throughput of the baseline step (Monodepth2 losses, R18 depth +
-// R18 pose, frames [0, −1, +1], 4 scales, auto-masking, Adam), on a TinyCity set rendered at
-// the training size into a temp folder and read through the real data loader.
+// bench-train-step: training throughput of a training step (Monodepth2 losses, R18 depth +
+// R18 pose, frames [0, −1, +1], 4 scales, auto-masking, Adam; the adversarial modes add the
+// generator, the second branch and the gradient surgery), on a TinyCity set rendered at the
+// training size into a temp folder and read through the real data loader.
 //
 //   bench-train-step [--sizes 320x96,640x192] [--batch 4] [--steps 6] [--warmup 2]
 //                    [--threads 0] [--workers 2] [--layouts nchw,channels_last]
+//                    [--modes baseline,scat]
 //
-// Per size and memory layout: images/s and the share of wall time in data waiting, forward,
-// backward and optimiser. The baseline measured in the same run is the NCHW layout; the
+// Per size, memory layout and mode: images/s and the share of wall time in data waiting,
+// forward, backward and optimiser; `step_x` is the step's cost relative to the baseline mode
+// at the same size and layout in the same run (issue 6's target for scat: at most 2.5x).
+// The baseline for the layouts is the NCHW layout; the
 // reference Python trainer's numbers on this machine (REFERENCE §6: 2.73 images/s at 320x96,
 // 0.95 at 640x192, batch 4, 2 threads) are printed for the ≥2x target. The machine is shared:
 // CPU seconds are shown next to wall time.
-#include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "bench/bench_clock.h"
-#include "core/synth/dataset_writer.h"
 #include "core/kitti/split.h"
+#include "core/synth/dataset_writer.h"
 #include "core/util/threads.h"
 #include "trainer/data/loader.h"
 #include "trainer/train/mode.h"
@@ -38,11 +42,14 @@ double Reference(int w) { return w == 320 ? 2.73 : w == 640 ? 0.95 : 0.0; }
 
 int main(int argc, char** argv) {
   CLI::App app{"bench-train-step: training throughput of the baseline step"};
-  std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"};
+  std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"}, modes = {"baseline"};
   int batch = 4, steps = 6, warmup = 2, threads = 0, workers = 2;
   std::string profile;
   app.add_option("--sizes", sizes, "training sizes WxH")->delimiter(',')->capture_default_str();
   app.add_option("--layouts", layouts, "nchw, channels_last")->delimiter(',')->capture_default_str();
+  app.add_option("--modes", modes, "training modes (baseline first: the step_x reference)")
+      ->delimiter(',')
+      ->capture_default_str();
   app.add_option("--batch", batch, "batch size")->capture_default_str();
   app.add_option("--steps", steps, "timed steps per case")->capture_default_str();
   app.add_option("--warmup", warmup, "untimed steps first")->capture_default_str();
@@ -52,8 +59,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   ConfigureTorchThreads(threads);
   std::printf("threads %d, batch %d, %d timed steps after %d warm-up\n", torch::get_num_threads(), batch, steps, warmup);
-  std::printf("%-8s %-14s %9s %8s %6s %6s %6s %6s %9s %9s\n", "size", "layout", "img/s", "cpu_s", "data", "fwd", "bwd", "optim",
-              "vs_nchw", "vs_python");
+  std::printf("%-8s %-14s %-9s %9s %8s %6s %6s %6s %6s %7s %9s %9s\n", "size", "layout", "mode", "img/s", "cpu_s", "data", "fwd",
+              "bwd", "optim", "step_x", "vs_nchw", "vs_python");
 
   for (const auto& size : sizes) {
     int w = 0, h = 0;
@@ -76,7 +83,8 @@ int main(int argc, char** argv) {
     }
     std::vector<kitti::SplitEntry> entries;
     for (int d = 1; d <= 2; ++d)
-      for (int f = 1; f + 1 < so.frames; ++f) entries.push_back({"2000_01_01/2000_01_01_drive_000" + std::to_string(d) + "_sync", f, 'l'});
+      for (int f = 1; f + 1 < so.frames; ++f)
+        entries.push_back({"2000_01_01/2000_01_01_drive_000" + std::to_string(d) + "_sync", f, 'l'});
     auto samples = KittiSamples(dir, entries, DefaultFrameIds());
     if (!samples.ok()) {
       std::fprintf(stderr, "%s\n", samples.status().ToString().c_str());
@@ -88,64 +96,73 @@ int main(int argc, char** argv) {
     auto ds = std::make_shared<MonoDataset>(*samples, dopt);
     double nchw_rate = 0;
     for (const auto& layout : layouts) {
-      TrainConfig c;
-      c.width = w;
-      c.height = h;
-      c.batch_size = batch;
-      c.channels_last = layout == "channels_last";
-      Architecture arch;
-      arch.width = w;
-      arch.height = h;
-      torch::manual_seed(0);
-      ModeContext ctx;
-      ctx.depth = DepthNet(arch);
-      ctx.pose = PoseNet(18);
-      ctx.config = c;
-      ctx.frame_ids = DefaultFrameIds();
-      auto mode = MakeTrainingMode(ctx);
-      if (!mode.ok()) {
-        std::fprintf(stderr, "%s\n", mode.status().ToString().c_str());
-        return 1;
-      }
-      LoaderOptions lo;
-      lo.batch_size = batch;
-      lo.num_workers = workers;
-      DataLoader loader(ds, lo);
-      loader.StartEpoch(0);
-      double wait = 0, fwd = 0, bwd = 0, opt = 0, cpu0 = 0;
-      Clock::time_point t0;
-      for (int i = 0; i < warmup + steps; ++i) {
-        if (i == warmup) {
-          t0 = Clock::now();
-          cpu0 = CpuSeconds();
-          wait = fwd = bwd = opt = 0;
-        }
-        double wt = 0;
-        auto b = loader.Next(&wt);
-        if (!b || !b->ok()) {
-          std::fprintf(stderr, "data: %s\n", b ? b->status().ToString().c_str() : "ran out of batches");
+      double baseline_rate = 0;
+      for (const auto& mode_name : modes) {
+        TrainConfig c;
+        c.mode = mode_name;
+        c.width = w;
+        c.height = h;
+        c.batch_size = batch;
+        c.channels_last = layout == "channels_last";
+        Architecture arch;
+        arch.width = w;
+        arch.height = h;
+        arch.kappa = EffectiveKappa(c);
+        torch::manual_seed(0);
+        ModeContext ctx;
+        ctx.depth = DepthNet(arch);
+        ctx.pose = PoseNet(18);
+        ctx.config = c;
+        ctx.frame_ids = DefaultFrameIds();
+        auto mode = MakeTrainingMode(ctx);
+        if (!mode.ok()) {
+          std::fprintf(stderr, "%s\n", mode.status().ToString().c_str());
           return 1;
         }
-        std::unique_ptr<torch::autograd::profiler::RecordProfile> prof;
-        if (!profile.empty() && i == warmup + steps - 1) prof = std::make_unique<torch::autograd::profiler::RecordProfile>(profile);
-        auto st = (*mode)->Step(b->value());
-        prof.reset();
-        if (!st.ok()) {
-          std::fprintf(stderr, "%s\n", st.status().ToString().c_str());
-          return 1;
+        LoaderOptions lo;
+        lo.batch_size = batch;
+        lo.num_workers = workers;
+        DataLoader loader(ds, lo);
+        loader.StartEpoch(0);
+        double wait = 0, fwd = 0, bwd = 0, opt = 0, cpu0 = 0;
+        Clock::time_point t0;
+        for (int i = 0; i < warmup + steps; ++i) {
+          if (i == warmup) {
+            t0 = Clock::now();
+            cpu0 = CpuSeconds();
+            wait = fwd = bwd = opt = 0;
+          }
+          double wt = 0;
+          auto b = loader.Next(&wt);
+          if (!b || !b->ok()) {
+            std::fprintf(stderr, "data: %s\n", b ? b->status().ToString().c_str() : "ran out of batches");
+            return 1;
+          }
+          std::unique_ptr<torch::autograd::profiler::RecordProfile> prof;
+          if (!profile.empty() && i == warmup + steps - 1)
+            prof = std::make_unique<torch::autograd::profiler::RecordProfile>(profile);
+          auto st = (*mode)->Step(b->value());
+          prof.reset();
+          if (!st.ok()) {
+            std::fprintf(stderr, "%s\n", st.status().ToString().c_str());
+            return 1;
+          }
+          wait += wt;
+          fwd += st->forward_s;
+          bwd += st->backward_s;
+          opt += st->optimizer_s;
         }
-        wait += wt;
-        fwd += st->forward_s;
-        bwd += st->backward_s;
-        opt += st->optimizer_s;
+        const double wall = Seconds(t0), cpu = CpuSeconds() - cpu0;
+        const double rate = steps * batch / wall;
+        const bool base = mode_name == "baseline";
+        if (layout == "nchw" && base) nchw_rate = rate;
+        if (base) baseline_rate = rate;
+        std::printf("%-8s %-14s %-9s %9.2f %8.1f %5.0f%% %5.0f%% %5.0f%% %5.0f%% %7.2f %9.2f %9.2f\n", size.c_str(),
+                    layout.c_str(), mode_name.c_str(), rate, cpu, 100 * wait / wall, 100 * fwd / wall, 100 * bwd / wall,
+                    100 * opt / wall, baseline_rate > 0 ? baseline_rate / rate : 0.0,
+                    base && nchw_rate > 0 ? rate / nchw_rate : 0.0, base && Reference(w) > 0 ? rate / Reference(w) : 0.0);
+        std::fflush(stdout);
       }
-      const double wall = Seconds(t0), cpu = CpuSeconds() - cpu0;
-      const double rate = steps * batch / wall;
-      if (layout == "nchw") nchw_rate = rate;
-      std::printf("%-8s %-14s %9.2f %8.1f %5.0f%% %5.0f%% %5.0f%% %5.0f%% %9.2f %9.2f\n", size.c_str(), layout.c_str(), rate, cpu,
-                  100 * wait / wall, 100 * fwd / wall, 100 * bwd / wall, 100 * opt / wall,
-                  nchw_rate > 0 ? rate / nchw_rate : 0.0, Reference(w) > 0 ? rate / Reference(w) : 0.0);
-      std::fflush(stdout);
     }
     std::filesystem::remove_all(dir);
   }

@@ -3,11 +3,16 @@
 # (2 CPU cores) within about two hours:
 #
 #   1. TinyCity: render a synthetic street set at the training size (scat-synth).
-#   2. Stage 1: self-supervised training on it (scat-train, baseline Monodepth2 losses),
-#      best checkpoint by validation abs_rel on TinyCity's validation drives.
-#   3. Stage 2 (when ../shared/data/kitti_raw_clip is there): self-supervised fine-tuning on
-#      the real KITTI frames whose targets are 11..18 (their neighbours are 10..19). Frames
-#      0..8 are never seen in training and are the real-road evaluation set.
+#   2. Stage 1: supervised depth pre-training on it (scat-train mode `supervised`: the
+#      scale-invariant log loss against TinyCity's exact depth), best checkpoint by validation
+#      abs_rel on TinyCity's validation drives. From scratch (no ImageNet weights here),
+#      self-supervised learning alone moved the loss very little in 40 minutes on 2 cores
+#      (docs/training.md); exact synthetic depth gives the network its depth prior quickly.
+#   3. Stage 2 (when ../shared/data/kitti_raw_clip is there): self-supervised fine-tuning
+#      (baseline Monodepth2 losses) on the real KITTI frames whose targets are 11..18 (their
+#      neighbours are 10..19); the first STAGE2_FREEZE steps train only the (fresh) pose
+#      network so that it does not drag the depth network around. Frames 0..8 are never seen
+#      in training and are the real-road evaluation set.
 #   4. Evaluation (scat-eval): TinyCity test split (exact depth) and the held-out real frames
 #      (Velodyne ground truth), next to the "median depth everywhere" baseline.
 #   5. Export (scat-export): no trainer state, no pose network, float16 weights (< 32 MB),
@@ -24,8 +29,9 @@ W=${W:-320}
 H=${H:-96}
 SEQUENCES=${SEQUENCES:-12}
 FRAMES=${FRAMES:-100}
-STAGE1_MIN=${STAGE1_MIN:-75}
+STAGE1_MIN=${STAGE1_MIN:-60}
 STAGE2_MIN=${STAGE2_MIN:-25}
+STAGE2_FREEZE=${STAGE2_FREEZE:-100}
 BATCH=${BATCH:-4}
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
@@ -52,7 +58,7 @@ S1="$OUT/stage1"
 if [ -f "$S1/last.ckpt" ]; then
   "$BIN/scat-train" --resume --output "$S1" || [ $? -eq 130 ]
 else
-  "$BIN/scat-train" --data "$OUT/tinycity" --output "$S1" "${common[@]}" \
+  "$BIN/scat-train" --data "$OUT/tinycity" --output "$S1" "${common[@]}" --set train.mode=supervised \
     --set train.time_limit_minutes="$STAGE1_MIN" --set data.val_max_images=60 \
     --set output.checkpoint_every_steps=200
 fi
@@ -67,7 +73,7 @@ if [ -d "$CLIP/$DRIVE" ]; then
     "$BIN/scat-train" --data "$CLIP" --output "$S2" "${common[@]}" \
       --set data.train_split="$OUT/clip_train.txt" --set data.val_split=none \
       --set model.init_checkpoint="$MODEL" --set train.learning_rate=5e-5 \
-      --set train.time_limit_minutes="$STAGE2_MIN"
+      --set train.freeze_depth_steps="$STAGE2_FREEZE" --set train.time_limit_minutes="$STAGE2_MIN"
   fi
   MODEL="$S2/last.ckpt"
 fi

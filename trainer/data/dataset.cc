@@ -6,6 +6,7 @@
 
 #include "core/corrupt/corruption.h"
 #include "core/geometry/intrinsics.h"
+#include "core/io/depth_png.h"
 #include "core/io/image.h"
 
 namespace scat::train {
@@ -34,6 +35,16 @@ StatusOr<Sample> MonoDataset::Get(size_t index, int64_t epoch) const {
   auto rng = SampleRng(options_.seed, epoch, static_cast<int64_t>(index));
   AugmentDraw draw;
   if (options_.augment) draw = DrawAugment(options_.augment_options, rng);
+  // Drawn after the augmentation so that samples without corruption see the same draws.
+  const InputCorruption& ic = options_.corruption;
+  std::string corruption;
+  int severity = 0;
+  uint32_t corruption_seed = 0;
+  if (!ic.names.empty() && !ic.severities.empty() && std::uniform_real_distribution<double>(0, 1)(rng) < ic.probability) {
+    corruption = ic.names[std::uniform_int_distribution<size_t>(0, ic.names.size() - 1)(rng)];
+    severity = ic.severities[std::uniform_int_distribution<size_t>(0, ic.severities.size() - 1)(rng)];
+    corruption_seed = static_cast<uint32_t>(rng());
+  }
 
   Sample out;
   std::vector<torch::Tensor> clean, aug;
@@ -54,8 +65,15 @@ StatusOr<Sample> MonoDataset::Get(size_t index, int64_t epoch) const {
     cv::Mat fl;
     resized.convertTo(fl, CV_32F, 1.0 / 255.0);
     clean.push_back(ToTensor(fl));
-    if (draw.jitter) {
-      ApplyColorJitter(draw, fl);
+    if (draw.jitter) ApplyColorJitter(draw, fl);
+    if (!corruption.empty()) {
+      cv::Mat input8;
+      fl.convertTo(input8, CV_8U, 255.0);
+      corrupt::CorruptOptions co;
+      co.seed = corruption_seed + static_cast<uint32_t>(f);
+      ASSIGN_OR_RETURN(cv::Mat corrupted, corrupt::Corrupt(input8, corruption, severity, co));
+      aug.push_back(ToTensor(corrupted));
+    } else if (draw.jitter) {
       aug.push_back(ToTensor(fl));
     } else {
       aug.push_back(clean.back());
@@ -66,6 +84,14 @@ StatusOr<Sample> MonoDataset::Get(size_t index, int64_t epoch) const {
   NormalizedIntrinsics n = ref.intrinsics;
   if (draw.flip) n.cx = 1.0 - n.cx;
   out.K = IntrinsicsMatrix(n, options_.width, options_.height);
+  if (options_.load_depth_gt) {
+    if (ref.depth_gt.empty()) return FailedPreconditionError("sample '" + ref.label + "' has no depth ground truth path");
+    ASSIGN_OR_RETURN(cv::Mat gt, ReadDepthPng(ref.depth_gt));
+    cv::Mat resized;
+    cv::resize(gt, resized, cv::Size(options_.width, options_.height), 0, 0, cv::INTER_NEAREST);
+    if (draw.flip) cv::flip(resized, resized, 1);
+    out.depth_gt = torch::from_blob(resized.data, {1, resized.rows, resized.cols}, torch::kFloat).clone();
+  }
   return out;
 }
 
@@ -82,6 +108,14 @@ StatusOr<Batch> Collate(const std::vector<Sample>& samples) {
   b.frames_aug = torch::stack(aug);
   b.K = torch::stack(K);
   b.inv_K = torch::inverse(b.K);
+  if (samples[0].depth_gt.defined()) {
+    std::vector<torch::Tensor> gt;
+    for (const auto& x : samples) {
+      if (!x.depth_gt.defined()) return InvalidArgumentError("some samples of the batch have depth ground truth, some not");
+      gt.push_back(x.depth_gt);
+    }
+    b.depth_gt = torch::stack(gt);
+  }
   for (size_t s = 0; s < samples[0].target_pyramid.size(); ++s) {
     std::vector<torch::Tensor> level;
     for (const auto& x : samples) level.push_back(x.target_pyramid[s]);
@@ -96,6 +130,7 @@ Batch Batch::To(const torch::Device& device) const {
   b.frames_aug = frames_aug.to(device, true);
   b.K = K.to(device, true);
   b.inv_K = inv_K.to(device, true);
+  if (depth_gt.defined()) b.depth_gt = depth_gt.to(device, true);
   for (const auto& t : target_pyramid) b.target_pyramid.push_back(t.to(device, true));
   return b;
 }

@@ -12,6 +12,7 @@
 
 #include <torch/types.h>
 
+#include <string>
 #include <vector>
 
 #include "core/util/status.h"
@@ -19,6 +20,20 @@
 #include "trainer/data/samples.h"
 
 namespace scat::train {
+
+// Offline corruption augmentation (training mode `da`): with `probability`, a sample's
+// network inputs are corrupted with one corruption and severity drawn uniformly from the
+// lists, the same corruption and severity on every frame of the sample (each frame with its
+// own noise seed), applied after the colour jitter at the training size. The clean frames
+// (the loss targets) are never corrupted.
+struct InputCorruption {
+  // KITTI-C names (core/corrupt). Default: empty (off).
+  std::vector<std::string> names;
+  // Severities 1-5. Default: all five.
+  std::vector<int> severities = {1, 2, 3, 4, 5};
+  // Share of samples corrupted. Default: 1.0 (every sample).
+  double probability = 1.0;
+};
 
 struct DatasetOptions {
   // Training size, multiples of 32. Defaults: 640 x 192 (the reference).
@@ -32,6 +47,11 @@ struct DatasetOptions {
   AugmentOptions augment_options;
   // Seed of the augmentation draws. Default: 0.
   uint64_t seed = 0;
+  // Default: off.
+  InputCorruption corruption;
+  // Read the target's annotated depth into Sample::depth_gt (supervised training). Default:
+  // false.
+  bool load_depth_gt = false;
 };
 
 struct Sample {
@@ -39,12 +59,14 @@ struct Sample {
   torch::Tensor frames_aug;  // (F, 3, H, W) the networks' input (jittered when drawn)
   std::vector<torch::Tensor> target_pyramid;  // (3, H/2^s, W/2^s), s = 0..num_scales−1
   torch::Tensor K;           // (4, 4) at H x W, after any flip
+  torch::Tensor depth_gt;    // (1, H, W) metres, 0 = none (nearest resize, flipped); load_depth_gt only
 };
 
 struct Batch {
   torch::Tensor frames, frames_aug;           // (B, F, 3, H, W)
   std::vector<torch::Tensor> target_pyramid;  // (B, 3, H/2^s, W/2^s)
   torch::Tensor K, inv_K;                     // (B, 4, 4)
+  torch::Tensor depth_gt;                     // (B, 1, H, W) when the samples have it
   int64_t size() const { return frames.size(0); }
   // A copy on `device` (non-blocking where the backend allows).
   Batch To(const torch::Device& device) const;

@@ -52,6 +52,7 @@ StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kit
     SampleRef s;
     s.intrinsics = it->second;
     s.label = e.folder + " " + std::to_string(e.frame) + " " + e.side;
+    s.depth_gt = kitti::DepthGtPath(root, e.folder, e.frame, e.side);
     bool complete = true;
     for (int id : frame_ids) {
       std::string path = kitti::ImagePath(root, e.folder, e.frame + id, e.side);

@@ -28,6 +28,10 @@ struct SampleRef {
   NormalizedIntrinsics intrinsics;
   // Where it came from, for logs and errors ("<folder> <frame> <side>" or the file name).
   std::string label;
+  // The target's annotated depth (uint16 PNG, kitti::DepthGtPath) for the KITTI layout,
+  // whether or not the file exists; empty for a video folder. Read only by supervised
+  // training (DatasetOptions::load_depth_gt).
+  std::string depth_gt;
 };
 
 struct SampleList {

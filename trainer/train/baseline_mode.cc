@@ -10,30 +10,21 @@
 namespace scat::train {
 namespace {
 
-double Since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-std::vector<torch::Tensor> Parameters(const DepthNet& depth, const PoseNet& pose) {
-  auto params = depth->parameters();
-  for (auto& p : pose->parameters()) params.push_back(p);
-  return params;
-}
-
 class BaselineMode : public TrainingMode {
  public:
   explicit BaselineMode(ModeContext c)
       : c_(std::move(c)),
+        name_(c_.config.mode),
         loss_options_(LossOptionsOf(c_.config)),
         format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
-        adam_(Parameters(c_.depth, c_.pose), torch::optim::AdamOptions(c_.config.learning_rate)) {
+        adam_(NetworkParameters(c_.depth, c_.pose), torch::optim::AdamOptions(c_.config.learning_rate)) {
     if (c_.config.channels_last) {
       ToChannelsLast(*c_.depth);
       ToChannelsLast(*c_.pose);
     }
   }
 
-  std::string name() const override { return "baseline"; }
+  std::string name() const override { return name_; }
 
   StatusOr<StepStats> Step(const Batch& batch) override {
     StepStats stats;
@@ -42,16 +33,23 @@ class BaselineMode : public TrainingMode {
       c_.pose->train();
       auto t0 = std::chrono::steady_clock::now();
       auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_);
-      stats.forward_s = Since(t0);
+      stats.forward_s = SecondsSince(t0);
       stats.loss = out.loss.total.item<double>();
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
       auto t1 = std::chrono::steady_clock::now();
       adam_.zero_grad();
       out.loss.total.backward();
-      stats.backward_s = Since(t1);
+      stats.backward_s = SecondsSince(t1);
       auto t2 = std::chrono::steady_clock::now();
+      const bool depth_frozen = steps_ < c_.config.freeze_depth_steps;
+      if (depth_frozen) {
+        // Undefined gradients: Adam leaves these parameters and their moments alone.
+        for (auto& p : c_.depth->parameters()) p.mutable_grad().reset();
+      }
       adam_.step();
-      stats.optimizer_s = Since(t2);
+      ++steps_;
+      stats.optimizer_s = SecondsSince(t2);
+      if (c_.config.freeze_depth_steps > 0) stats.extra["depth_frozen"] = depth_frozen ? 1.0 : 0.0;
       for (size_t s = 0; s < out.loss.scales.size(); ++s) {
         stats.extra["identity_fraction_" + std::to_string(s)] = out.loss.scales[s].identity_fraction;
       }
@@ -62,14 +60,26 @@ class BaselineMode : public TrainingMode {
   }
 
   void SetLearningRate(double lr) override { train::SetLearningRate(&adam_, lr); }
-  void CollectState(NamedTensors* out) const override { CollectAdamState(adam_, "adam", out); }
-  Status LoadState(const NamedTensors& in) override { return LoadAdamState(&adam_, "adam", in); }
+  void CollectState(NamedTensors* out) const override {
+    CollectAdamState(adam_, "adam", out);
+    out->emplace_back("baseline.step", torch::tensor(steps_, torch::kLong));
+  }
+  Status LoadState(const NamedTensors& in) override {
+    RETURN_IF_ERROR(LoadAdamState(&adam_, "adam", in));
+    steps_ = 0;  // absent in checkpoints written before the counter existed
+    for (const auto& [n, t] : in) {
+      if (n == "baseline.step") steps_ = t.item<int64_t>();
+    }
+    return Status::Ok();
+  }
 
  private:
   ModeContext c_;
+  std::string name_;  // baseline, or da (the same step on corrupted inputs)
   loss::MonodepthLossOptions loss_options_;
   torch::MemoryFormat format_;
   torch::optim::Adam adam_;
+  int64_t steps_ = 0;  // steps taken by this mode (train.freeze_depth_steps)
 };
 
 }  // namespace
@@ -86,7 +96,10 @@ loss::MonodepthLossOptions LossOptionsOf(const TrainConfig& c) {
 }
 
 StatusOr<std::unique_ptr<TrainingMode>> MakeTrainingMode(ModeContext context) {
-  if (context.config.mode == "baseline") return std::unique_ptr<TrainingMode>(new BaselineMode(std::move(context)));
+  const std::string& mode = context.config.mode;
+  if (mode == "baseline" || mode == "da") return std::unique_ptr<TrainingMode>(new BaselineMode(std::move(context)));
+  if (mode == "ada" || mode == "scat") return MakeAdversarialMode(std::move(context));
+  if (mode == "supervised") return MakeSupervisedMode(std::move(context));
   return InvalidArgumentError("unknown training mode '" + context.config.mode + "'");
 }
 

@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "core/io/file.h"
+#include "trainer/adversarial/perturbation.h"
 
 namespace scat::train {
 namespace {
@@ -45,7 +46,7 @@ const std::vector<Binding>& Bindings() {
       Bind("model.min_depth", &TrainConfig::min_depth, "disp_to_depth minimum depth"),
       Bind("model.max_depth", &TrainConfig::max_depth, "disp_to_depth maximum depth"),
       Bind("model.init_checkpoint", &TrainConfig::init_checkpoint, "start from the weights of this .ckpt (fine-tuning); empty = random init"),
-      Bind("train.mode", &TrainConfig::mode, "training mode: baseline"),
+      Bind("train.mode", &TrainConfig::mode, "training mode: baseline | da (corrupted inputs) | ada (vanilla adversarial) | scat | supervised (exact depth)"),
       Bind("train.batch_size", &TrainConfig::batch_size, "samples per step"),
       Bind("train.epochs", &TrainConfig::epochs, "passes over the training split"),
       Bind("train.max_steps", &TrainConfig::max_steps, "stop after this many steps in total; 0 = all epochs"),
@@ -59,16 +60,36 @@ const std::vector<Binding>& Bindings() {
       Bind("train.num_workers", &TrainConfig::num_workers, "data-loading threads"),
       Bind("train.prefetch_batches", &TrainConfig::prefetch_batches, "batches prepared ahead of the training step"),
       Bind("train.channels_last", &TrainConfig::channels_last, "keep weights and activations channels-last (NHWC)"),
+      Bind("train.freeze_depth_steps", &TrainConfig::freeze_depth_steps, "baseline/da: train only the pose network for the first N steps (fine-tuning a pretrained depth network)"),
       Bind("loss.num_scales", &TrainConfig::num_scales, "decoder scales in the loss (1-4)"),
       Bind("loss.automask", &TrainConfig::automask, "auto-masking of static pixels (identity reprojection)"),
       Bind("loss.smoothness_weight", &TrainConfig::smoothness_weight, "edge-aware smoothness weight (divided by 2^scale)"),
       Bind("loss.identity_noise", &TrainConfig::identity_noise, "std of the tie-break noise on identity errors; 0 = none"),
+      Bind("loss.silog_lambda", &TrainConfig::silog_lambda, "mode supervised: lambda of the scale-invariant log loss (1 = scale ignored)"),
       Bind("augment.color_jitter_prob", &TrainConfig::color_jitter_prob, "probability of colour jitter (same on all frames)"),
       Bind("augment.brightness", &TrainConfig::brightness, "brightness factor range 1 +- x"),
       Bind("augment.contrast", &TrainConfig::contrast, "contrast factor range 1 +- x"),
       Bind("augment.saturation", &TrainConfig::saturation, "saturation factor range 1 +- x"),
       Bind("augment.hue", &TrainConfig::hue, "hue shift range +- x (turns)"),
       Bind("augment.flip_prob", &TrainConfig::flip_prob, "probability of a horizontal flip"),
+      Bind("da.corruptions", &TrainConfig::da_corruptions, "mode da: corruptions drawn per sample, 'all' or a comma list of KITTI-C names"),
+      Bind("da.severities", &TrainConfig::da_severities, "mode da: severities drawn per sample (comma list of 1-5)"),
+      Bind("da.probability", &TrainConfig::da_probability, "mode da: probability that a sample's inputs are corrupted"),
+      Bind("scat.epsilon", &TrainConfig::epsilon, "L2 norm of the adversarial perturbation per frame at 640x192x3 (scaled by sqrt(pixels/122880))"),
+      Bind("scat.kappa", &TrainConfig::scat_kappa, "mode scat with scat.sdn: skip-connection scale of the depth decoder"),
+      Bind("scat.sdn", &TrainConfig::sdn, "mode scat: scaling depth network (kappa = scat.kappa instead of model.kappa)"),
+      Bind("scat.buffer", &TrainConfig::buffer, "mode scat: perturb part of the batch with historical generators"),
+      Bind("scat.projection", &TrainConfig::projection, "mode scat: PCGrad-project the adversarial gradient when its cosine with the clean one is negative"),
+      Bind("scat.ramp", &TrainConfig::ramp, "mode scat: ramp the adversarial weight linearly from 0 over scat.ramp_steps"),
+      Bind("scat.ramp_steps", &TrainConfig::ramp_steps, "length of the warm-up ramp in steps"),
+      Bind("scat.adversarial_weight", &TrainConfig::adversarial_weight, "weight of the adversarial loss term (after the ramp)"),
+      Bind("scat.buffer_size", &TrainConfig::buffer_size, "generator snapshots kept (oldest dropped)"),
+      Bind("scat.buffer_push_every_steps", &TrainConfig::buffer_push_every_steps, "push the current generator every this many steps; 0 = at each epoch end"),
+      Bind("scat.buffer_samples", &TrainConfig::buffer_samples, "historical generators drawn per step (j)"),
+      Bind("scat.history_fraction", &TrainConfig::history_fraction, "share of the adversarial batch perturbed by historical generators (split evenly)"),
+      Bind("scat.generator", &TrainConfig::generator, "noise (g(z), the paper) | image (g(z, x), image-conditioned)"),
+      Bind("scat.generator_channels", &TrainConfig::generator_channels, "hidden width of the generator's 1x1 convolutions"),
+      Bind("scat.generator_lr", &TrainConfig::generator_lr, "Adam learning rate of the generator (gradient ascent)"),
       Bind("output.dir", &TrainConfig::output_dir, "run folder: last.ckpt, best.ckpt, log.jsonl, loss.png, config.yaml"),
       Bind("output.checkpoint_every_steps", &TrainConfig::checkpoint_every_steps, "also write last.ckpt every this many steps; 0 = at epoch ends only"),
       Bind("output.log_every_steps", &TrainConfig::log_every_steps, "steps between progress lines and log.jsonl entries"),
@@ -246,7 +267,22 @@ Status ValidateConfig(const TrainConfig& c) {
   if (!(c.kappa > 0)) return bad("model.kappa must be positive");
   if (c.data_source != "kitti" && c.data_source != "video") return bad("data.source must be kitti or video");
   if (c.val_gt != "annotated" && c.val_gt != "velodyne") return bad("data.val_gt must be annotated or velodyne");
-  if (c.mode != "baseline") return bad("train.mode '" + c.mode + "' is not available (baseline)");
+  if (c.mode != "baseline" && c.mode != "da" && c.mode != "ada" && c.mode != "scat" && c.mode != "supervised") {
+    return bad("train.mode '" + c.mode + "' is not one of baseline, da, ada, scat, supervised");
+  }
+  if (c.mode == "supervised" && c.data_source != "kitti") return bad("train.mode supervised needs data.source kitti (depth ground truth)");
+  if (!(c.silog_lambda >= 0 && c.silog_lambda <= 1)) return bad("loss.silog_lambda must be in [0, 1]");
+  if (!(c.da_probability >= 0 && c.da_probability <= 1)) return bad("da.probability must be in [0, 1]");
+  if (!(c.epsilon >= 0)) return bad("scat.epsilon must be >= 0");
+  if (!(c.scat_kappa > 0)) return bad("scat.kappa must be positive");
+  if (c.ramp_steps < 1 || c.buffer_size < 1 || c.buffer_samples < 0 || c.buffer_push_every_steps < 0) {
+    return bad("scat.ramp_steps and scat.buffer_size must be >= 1, scat.buffer_samples and scat.buffer_push_every_steps >= 0");
+  }
+  if (!(c.history_fraction >= 0 && c.history_fraction < 1)) return bad("scat.history_fraction must be in [0, 1)");
+  if (!(c.adversarial_weight >= 0) || !(c.generator_lr > 0) || c.generator_channels < 1) {
+    return bad("scat.adversarial_weight must be >= 0, scat.generator_lr > 0, scat.generator_channels >= 1");
+  }
+  if (c.generator != "noise" && c.generator != "image") return bad("scat.generator must be noise or image");
   if (c.batch_size < 1 || c.epochs < 1 || c.num_workers < 1 || c.prefetch_batches < 1) {
     return bad("train.batch_size, train.epochs, train.num_workers and train.prefetch_batches must be at least 1");
   }
@@ -255,6 +291,7 @@ Status ValidateConfig(const TrainConfig& c) {
   }
   if (c.num_scales < 1 || c.num_scales > 4) return bad("loss.num_scales must be 1 to 4");
   if (c.time_limit_minutes < 0) return bad("train.time_limit_minutes must be >= 0");
+  if (c.freeze_depth_steps < 0) return bad("train.freeze_depth_steps must be >= 0");
   if (!(c.learning_rate > 0) || c.scheduler_step_epochs < 1) return bad("train.learning_rate must be > 0 and scheduler_step_epochs >= 1");
   if (!(c.min_depth > 0) || !(c.max_depth > c.min_depth)) return bad("need 0 < model.min_depth < model.max_depth");
   static const std::set<std::string> metrics = {"abs_rel", "sq_rel", "rmse", "rmse_log", "a1", "a2", "a3"};
@@ -327,6 +364,26 @@ std::string ConfigToYaml(const TrainConfig& config) {
     os << "  " << name << ": " << text << "  # " << b.description << "\n";
   }
   return os.str();
+}
+
+double EffectiveKappa(const TrainConfig& c) { return c.mode == "scat" && c.sdn ? c.scat_kappa : c.kappa; }
+
+nlohmann::json AdversarialSummary(const TrainConfig& c) {
+  const bool scat = c.mode == "scat";
+  return {{"mode", c.mode},
+          {"epsilon_640x192", c.epsilon},
+          {"epsilon", adversarial::EpsilonAt(c.epsilon, c.width, c.height)},
+          {"kappa", EffectiveKappa(c)},
+          {"components",
+           {{"sdn", scat && c.sdn}, {"buffer", scat && c.buffer}, {"projection", scat && c.projection}, {"ramp", scat && c.ramp}}},
+          {"buffer",
+           {{"size", c.buffer_size},
+            {"push_every_steps", c.buffer_push_every_steps},
+            {"samples", c.buffer_samples},
+            {"history_fraction", c.history_fraction}}},
+          {"ramp_steps", c.ramp_steps},
+          {"adversarial_weight", c.adversarial_weight},
+          {"generator", {{"kind", c.generator}, {"channels", c.generator_channels}, {"lr", c.generator_lr}}}};
 }
 
 StatusOr<std::vector<int>> ParseFrameIds(const std::string& text) {

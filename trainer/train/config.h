@@ -55,12 +55,14 @@ struct TrainConfig {
   int num_workers = 2;
   int prefetch_batches = 4;
   bool channels_last = false;  // NHWC weights and activations (oneDNN's fast layout on CPU)
+  int64_t freeze_depth_steps = 0;  // baseline/da: update only the pose network for this many steps
 
   // loss.*
   int num_scales = 4;
   bool automask = true;
   double smoothness_weight = 1e-3;
   double identity_noise = 1e-5;
+  double silog_lambda = 0.85;  // mode supervised: variance weight of the scale-invariant log loss
 
   // augment.*
   double color_jitter_prob = 0.5;
@@ -69,6 +71,28 @@ struct TrainConfig {
   double saturation = 0.2;
   double hue = 0.1;
   double flip_prob = 0.5;
+
+  // da.* (mode da: offline corruption augmentation of the network inputs)
+  std::string da_corruptions = "all";  // "all" or a comma list of KITTI-C names
+  std::string da_severities = "1,2,3,4,5";
+  double da_probability = 1.0;  // share of samples corrupted
+
+  // scat.* (modes ada and scat; REFERENCE §1)
+  double epsilon = 135.0;  // ‖δ‖₂ at 640x192x3; scaled by sqrt(pixels / 122880) at other sizes
+  double scat_kappa = 0.7;  // SDN: skip scale used by mode scat when scat.sdn is on
+  bool sdn = true;          // mode scat: κ = scat.kappa (off: model.kappa)
+  bool buffer = true;       // mode scat: mix in historical generators
+  bool projection = true;   // mode scat: PCGrad-project a conflicting adversarial gradient
+  bool ramp = true;         // mode scat: warm-up ramp of the adversarial weight
+  int64_t ramp_steps = 500;
+  double adversarial_weight = 1.0;
+  int buffer_size = 10;
+  int64_t buffer_push_every_steps = 0;  // 0 = at each epoch end (the paper)
+  int buffer_samples = 2;               // j historical generators per step
+  double history_fraction = 0.4;        // share of the adversarial batch from historical generators
+  std::string generator = "noise";      // noise | image (image-conditioned)
+  int generator_channels = 20;
+  double generator_lr = 1e-4;
 
   // output.*
   std::string output_dir = "runs/train";
@@ -108,6 +132,16 @@ nlohmann::json ConfigToJson(const TrainConfig& config);
 StatusOr<TrainConfig> ConfigFromJson(const nlohmann::json& j);
 // A YAML document of every option, with its description as a comment.
 std::string ConfigToYaml(const TrainConfig& config);
+
+// The κ the depth network is built with: scat.kappa for mode scat with scat.sdn on,
+// model.kappa otherwise.
+double EffectiveKappa(const TrainConfig& config);
+
+// What an adversarially trained checkpoint says about its training (hyperparameters
+// "adversarial"): {"epsilon_640x192", "epsilon", "kappa", "components": {sdn, buffer,
+// projection, ramp}, "buffer": {size, push_every_steps, samples, history_fraction},
+// "ramp_steps", "adversarial_weight", "generator"}.
+nlohmann::json AdversarialSummary(const TrainConfig& config);
 
 // The parsed frame ids ("0,-1,1" → {0, −1, 1}).
 StatusOr<std::vector<int>> ParseFrameIds(const std::string& text);

@@ -3,11 +3,17 @@
 // modes add an adversarial generator and its own optimiser), and says what of them goes into
 // a checkpoint.
 //
-// Modes: "baseline" (Monodepth2: depth + pose, one Adam over both).
+// Modes: "baseline" (Monodepth2: depth + pose, one Adam over both); "da" (the baseline step
+// on inputs the dataset corrupted: the trainer turns on DatasetOptions::corruption); "ada" and
+// "scat" (adversarial_mode.cc: a noise generator with its own Adam, two branches, gradient
+// cosine every step, and for scat the CGS parts of REFERENCE §1); "supervised" (depth only,
+// scale-invariant log loss against exact depth: the synthetic pre-training of the default
+// model).
 //
 // Thread-safety: one training thread.
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <string>
@@ -48,10 +54,28 @@ class TrainingMode {
   // Optimiser and extra-network state, names without the "train." prefix.
   virtual void CollectState(NamedTensors* out) const = 0;
   virtual Status LoadState(const NamedTensors& in) = 0;
+  // Called after the last step of each epoch.
+  virtual void OnEpochEnd() {}
+  // Called once when a run ends normally: writes the mode's own artefacts into `dir`.
+  virtual Status Finish(const std::string& dir) {
+    (void)dir;
+    return Status::Ok();
+  }
 };
+
+// Wall seconds since t (the steps' timings).
+inline double SecondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 // INVALID_ARGUMENT for an unknown mode.
 StatusOr<std::unique_ptr<TrainingMode>> MakeTrainingMode(ModeContext context);
+
+// The adversarial modes (adversarial_mode.cc); INVALID_ARGUMENT unless mode is ada or scat.
+StatusOr<std::unique_ptr<TrainingMode>> MakeAdversarialMode(ModeContext context);
+
+// The `supervised` mode (supervised_mode.cc): depth against exact ground truth.
+StatusOr<std::unique_ptr<TrainingMode>> MakeSupervisedMode(ModeContext context);
 
 // The loss options a config asks for.
 loss::MonodepthLossOptions LossOptionsOf(const TrainConfig& config);

@@ -30,6 +30,12 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
   return out;
 }
 
+std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose) {
+  auto params = depth->parameters();
+  for (auto& p : pose->parameters()) params.push_back(p);
+  return params;
+}
+
 void ToChannelsLast(torch::nn::Module& module) {
   torch::NoGradGuard no_grad;
   for (auto& p : module.parameters()) {

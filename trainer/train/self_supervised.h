@@ -33,6 +33,9 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
                                            const loss::MonodepthLossOptions& options,
                                            torch::MemoryFormat format = torch::MemoryFormat::Contiguous);
 
+// θ: the depth network's parameters, then the pose network's.
+std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose);
+
 // Makes every 4-D parameter and buffer of `module` channels-last (in place).
 void ToChannelsLast(torch::nn::Module& module);
 

@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "core/checkpoint/model_checkpoint.h"
+#include "core/corrupt/corruption.h"
 #include "core/checkpoint/module_state.h"
 #include "core/estimator/depth_estimator.h"
 #include "core/estimator/depth_model.h"
@@ -39,7 +41,7 @@ double Metric(const metrics::DepthErrors& e, const std::string& name) {
 Architecture ArchitectureOf(const TrainConfig& c) {
   Architecture a;
   a.num_layers = c.num_layers;
-  a.kappa = c.kappa;
+  a.kappa = EffectiveKappa(c);
   a.kappa_form = c.kappa_form == "per_level" ? KappaForm::kPerLevel : KappaForm::kConstant;
   a.width = c.width;
   a.height = c.height;
@@ -58,6 +60,42 @@ void SetRngState(const torch::Tensor& state) {
   auto gen = at::detail::getDefaultCPUGenerator();
   std::lock_guard<std::mutex> lock(gen.mutex());
   gen.set_state(state);
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    item.erase(0, item.find_first_not_of(' '));
+    item.erase(item.find_last_not_of(' ') + 1);
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+// da.* → the dataset's input corruption. INVALID_ARGUMENT naming a bad corruption or severity.
+StatusOr<InputCorruption> InputCorruptionOf(const TrainConfig& c) {
+  InputCorruption ic;
+  ic.probability = c.da_probability;
+  if (c.da_corruptions == "all") {
+    for (const auto& info : corrupt::ListCorruptions()) ic.names.push_back(info.name);
+  } else {
+    for (const auto& name : SplitList(c.da_corruptions)) {
+      ASSIGN_OR_RETURN(auto info, corrupt::FindCorruption(name));
+      ic.names.push_back(info.name);
+    }
+  }
+  if (ic.names.empty()) return InvalidArgumentError("da.corruptions names no corruption");
+  ic.severities.clear();
+  for (const auto& text : SplitList(c.da_severities)) {
+    char* end = nullptr;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    if (*end != '\0' || v < 1 || v > 5) return InvalidArgumentError("da.severities: '" + text + "' is not a severity 1-5");
+    ic.severities.push_back(static_cast<int>(v));
+  }
+  if (ic.severities.empty()) return InvalidArgumentError("da.severities names no severity");
+  return ic;
 }
 
 NamedTensors Detached(const NamedTensors& in) {
@@ -160,6 +198,12 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   dopt.augment_options.saturation = config.saturation;
   dopt.augment_options.hue = config.hue;
   dopt.augment_options.flip_prob = config.flip_prob;
+  dopt.load_depth_gt = config.mode == "supervised";
+  if (config.mode == "da") {
+    ASSIGN_OR_RETURN(dopt.corruption, InputCorruptionOf(config));
+    spdlog::info("da mode: {} corruption(s), severities {}, probability {}", dopt.corruption.names.size(), config.da_severities,
+                 config.da_probability);
+  }
   t->train_ = std::make_shared<MonoDataset>(std::move(samples), dopt);
   LoaderOptions lopt;
   lopt.batch_size = config.batch_size;
@@ -170,23 +214,33 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   return t;
 }
 
-Checkpoint Trainer::Snapshot() const {
+CheckpointMetadata Trainer::Metadata() const {
   CheckpointMetadata meta;
   meta.architecture = depth_->arch();
   meta.training_mode = config_.mode;
-  meta.hyperparameters = {{"config", ConfigToJson(config_)},
-                          {"resume",
-                           {{"epoch", epoch_},
-                            {"batch", batch_},
-                            {"global_step", global_step_},
-                            {"best", best_ ? nlohmann::json(*best_) : nlohmann::json(nullptr)}}}};
+  meta.hyperparameters = {{"config", ConfigToJson(config_)}};
+  if (config_.mode == "ada" || config_.mode == "scat") meta.hyperparameters["adversarial"] = AdversarialSummary(config_);
   meta.data = {{"root", config_.data_root},
                {"source", config_.data_source},
                {"train_split", config_.train_split},
                {"train_samples", train_->size()},
                {"skipped_missing_neighbours", train_->samples().skipped_missing_neighbours}};
+  return meta;
+}
+
+Checkpoint Trainer::ModelCheckpoint(const CheckpointMetadata& meta) const {
   Checkpoint c = CheckpointFromModel(meta, depth_, pose_);
   c.tensors = Detached(c.tensors);
+  return c;
+}
+
+Checkpoint Trainer::Snapshot() const {
+  CheckpointMetadata meta = Metadata();
+  meta.hyperparameters["resume"] = {{"epoch", epoch_},
+                                    {"batch", batch_},
+                                    {"global_step", global_step_},
+                                    {"best", best_ ? nlohmann::json(*best_) : nlohmann::json(nullptr)}};
+  Checkpoint c = ModelCheckpoint(meta);
   NamedTensors state;
   mode_->CollectState(&state);
   for (auto& [n, t] : Detached(state)) c.tensors.emplace_back(kTrainPrefix + n, t);
@@ -244,9 +298,7 @@ Status Trainer::Resume() {
 
 StatusOr<std::optional<metrics::DepthErrors>> Trainer::Validate() {
   if (val_entries_.empty()) return std::optional<metrics::DepthErrors>();
-  CheckpointMetadata meta;
-  meta.architecture = depth_->arch();
-  ASSIGN_OR_RETURN(auto bundle, ModelFromCheckpoint(CheckpointFromModel(meta, depth_, pose_), device_));
+  ASSIGN_OR_RETURN(auto bundle, ModelFromCheckpoint(CheckpointFromModel(Metadata(), depth_, pose_), device_));
   std::shared_ptr<const DepthModel> model = MakeTorchDepthModel(std::move(bundle), device_);
   DepthEstimatorOptions eopt;
   eopt.device = config_.device;
@@ -295,16 +347,10 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
     const bool better = !best_ || (LowerIsBetter(config_.best_metric) ? value < *best_ : value > *best_);
     if (better) {
       best_ = value;
-      CheckpointMetadata meta;
-      meta.architecture = depth_->arch();
-      meta.training_mode = config_.mode;
-      meta.hyperparameters = {{"config", ConfigToJson(config_)}};
-      meta.data = {{"root", config_.data_root}, {"train_split", config_.train_split}, {"train_samples", train_->size()}};
+      CheckpointMetadata meta = Metadata();
       meta.evaluation["validation"] = {{"step", global_step_}, {"gt", eval::GtSourceName(val_gt_)}, {"images", val_entries_.size()},
                                          {"errors", eval::ErrorsToJson(*errors)}};
-      Checkpoint c = CheckpointFromModel(meta, depth_, pose_);
-      c.tensors = Detached(c.tensors);
-      RETURN_IF_ERROR(WriteCheckpoint(Path("best.ckpt"), c));
+      RETURN_IF_ERROR(WriteCheckpoint(Path("best.ckpt"), ModelCheckpoint(meta)));
       spdlog::info("best {} so far ({:.4f}): wrote {}", config_.best_metric, value, Path("best.ckpt"));
     }
     summary.best_value = best_;
@@ -386,6 +432,7 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
     if (batch_ >= per_epoch) {  // the epoch is complete
       ++epoch_;
       batch_ = 0;
+      mode_->OnEpochEnd();
       RETURN_IF_ERROR(validate());
       RETURN_IF_ERROR(SaveLast());
       ++summary.epochs_done;
@@ -394,6 +441,7 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
   if (!summary.interrupted) {
     if (validated_at != global_step_) RETURN_IF_ERROR(validate());
     RETURN_IF_ERROR(SaveLast());
+    RETURN_IF_ERROR(mode_->Finish(config_.output_dir));
     if (config_.plot) {
       ASSIGN_OR_RETURN(auto records, ReadJsonl(Path("log.jsonl")));
       Status s = WriteLossPlot(Path("loss.png"), records, config_.mode + " training loss");

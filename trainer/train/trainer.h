@@ -12,7 +12,8 @@
 //                    output.best_metric); *stop (Ctrl-C) saves last.ckpt and returns
 //
 // Run folder (output.dir): last.ckpt (model + "train." state), best.ckpt (model + its
-// validation scores), log.jsonl, loss.png, config.yaml. Every file is written atomically.
+// validation scores), log.jsonl, loss.png, config.yaml, and for ada/scat grad_cos.json and
+// grad_cos.png (the gradient-cosine histogram). Every file is written atomically.
 //
 // Thread-safety: one thread drives a Trainer; `stop` may be set from a signal handler.
 #pragma once
@@ -68,6 +69,10 @@ class Trainer {
  private:
   Trainer() = default;
   Status SaveLast();
+  // What every checkpoint of the run says of itself (architecture, mode, config, data).
+  CheckpointMetadata Metadata() const;
+  // The networks' weights (detached copies) under `meta`.
+  Checkpoint ModelCheckpoint(const CheckpointMetadata& meta) const;
   StatusOr<std::optional<metrics::DepthErrors>> Validate();
   double LearningRateAt(int64_t epoch) const;
   std::string Path(const std::string& name) const;

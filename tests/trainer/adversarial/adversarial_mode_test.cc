@@ -1,0 +1,294 @@
+// The da / ada / scat training modes on a tiny TinyCity set (64x64, R18, one thread): the
+// generator ascends, a scat run is finite, changes the generator, fills the buffer and logs
+// a cosine per step; ada has no buffer, no projection and no ramp; the state round-trips;
+// da corrupts the network inputs only; scat-train writes the histogram and the metadata.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "core/checkpoint/checkpoint.h"
+#include "core/checkpoint/module_state.h"
+#include "core/io/file.h"
+#include "core/kitti/split.h"
+#include "tests/test_util.h"
+#include "trainer/adversarial/noise_generator.h"
+#include "trainer/adversarial/perturbation.h"
+#include "trainer/data/dataset.h"
+#include "trainer/train/mode.h"
+#include "trainer/train/self_supervised.h"
+
+namespace scat::train {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr const char* kDrive = "2000_01_01/2000_01_01_drive_0001_sync";
+
+class AdversarialModeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    torch::set_num_threads(1);
+    dir_ = new testing::TempDir();
+    auto r = testing::Exec(testing::BinDir() + "/scat-synth --output " + (*dir_ / "data") +
+                           " --sequences 1 --frames 8 --width 64 --height 64 --seed 5 --test-fraction 0 --val-fraction 0");
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::string split;
+    for (int f = 1; f <= 6; ++f) split += std::string(kDrive) + " " + std::to_string(f) + " l\n";
+    ASSERT_TRUE(WriteFileAtomic(*dir_ / "train.txt", split).ok());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+
+  static TrainConfig Config(const std::string& mode) {
+    TrainConfig c;
+    c.mode = mode;
+    c.width = 64;
+    c.height = 64;
+    c.batch_size = 2;
+    c.seed = 7;
+    return c;
+  }
+
+  static StatusOr<MonoDataset> Dataset(InputCorruption corruption = {}) {
+    ASSIGN_OR_RETURN(auto entries, kitti::ReadSplitFile(*dir_ / "train.txt"));
+    ASSIGN_OR_RETURN(auto samples, KittiSamples(*dir_ / "data", entries, DefaultFrameIds()));
+    DatasetOptions o;
+    o.width = 64;
+    o.height = 64;
+    o.corruption = std::move(corruption);
+    return MonoDataset(std::move(samples), o);
+  }
+
+  static Batch MakeBatch(size_t first) {
+    auto ds = Dataset();
+    EXPECT_TRUE(ds.ok()) << ds.status();
+    auto a = ds->Get(first, 0), b = ds->Get(first + 1, 0);
+    EXPECT_TRUE(a.ok() && b.ok());
+    auto batch = Collate({*a, *b});
+    EXPECT_TRUE(batch.ok());
+    return *batch;
+  }
+
+  struct Nets {
+    DepthNet depth{nullptr};
+    PoseNet pose{nullptr};
+  };
+  static Nets MakeNets(const TrainConfig& c) {
+    torch::manual_seed(11);
+    Architecture a;
+    a.width = c.width;
+    a.height = c.height;
+    a.kappa = EffectiveKappa(c);
+    return {DepthNet(a), PoseNet(18)};
+  }
+
+  static std::unique_ptr<TrainingMode> MakeMode(const TrainConfig& c, const Nets& nets) {
+    ModeContext ctx;
+    ctx.depth = nets.depth;
+    ctx.pose = nets.pose;
+    ctx.config = c;
+    ctx.frame_ids = DefaultFrameIds();
+    auto mode = MakeTrainingMode(ctx);
+    EXPECT_TRUE(mode.ok()) << mode.status();
+    return mode.ok() ? std::move(*mode) : nullptr;
+  }
+
+  // Copies: CollectState hands out the live tensors.
+  static std::map<std::string, torch::Tensor> State(const TrainingMode& mode) {
+    NamedTensors s;
+    mode.CollectState(&s);
+    std::map<std::string, torch::Tensor> out;
+    for (const auto& [n, t] : s) out[n] = t.detach().clone();
+    return out;
+  }
+
+  static testing::TempDir* dir_;
+};
+testing::TempDir* AdversarialModeTest::dir_ = nullptr;
+
+TEST_F(AdversarialModeTest, GeneratorAscendsTheAdversarialLossWithTheNetworksFrozen) {
+  const TrainConfig c = Config("ada");
+  Nets nets = MakeNets(c);
+  nets.depth->eval();
+  nets.pose->eval();
+  for (auto& p : NetworkParameters(nets.depth, nets.pose)) p.set_requires_grad(false);
+  const Batch batch = MakeBatch(0);
+  torch::manual_seed(3);
+  adversarial::NoiseGenerator g;
+  // The norm of δ is pinned at ε, so φ can only reshape the noise, and a random depth network
+  // is not very sensitive to that: the rise is small (~0.07 % over 10 steps at lr 1e-2, measured)
+  // but it is a rise at every single step.
+  torch::optim::Adam adam(g->parameters(), torch::optim::AdamOptions(1e-2));
+  const auto x = batch.frames_aug.reshape({-1, 3, 64, 64});
+  const auto z = torch::randn_like(x);  // fixed noise: the change comes from φ alone
+  const double eps = adversarial::EpsilonAt(c.epsilon, 64, 64);
+  std::vector<double> losses;
+  for (int step = 0; step < 10; ++step) {
+    auto perturbed = adversarial::ProjectPerturbation(x, g->forward(z), eps).images.reshape(batch.frames_aug.sizes());
+    auto out = SelfSupervisedForward(nets.depth, nets.pose, perturbed, batch, DefaultFrameIds(), LossOptionsOf(c));
+    losses.push_back(out.loss.total.item<double>());
+    adam.zero_grad();
+    (-out.loss.total).backward();
+    adam.step();
+  }
+  EXPECT_GT(losses.back(), losses.front() * 1.0003) << "L_AD did not rise: " << losses.front() << " -> " << losses.back();
+  for (size_t i = 1; i < losses.size(); ++i) EXPECT_GT(losses[i], losses[i - 1]) << "step " << i;
+}
+
+TEST_F(AdversarialModeTest, ScatStepsAreFiniteChangeTheGeneratorFillTheBufferAndLogCosines) {
+  TrainConfig c = Config("scat");
+  c.buffer_push_every_steps = 1;
+  c.ramp_steps = 4;
+  c.buffer_size = 3;
+  Nets nets = MakeNets(c);
+  EXPECT_DOUBLE_EQ(nets.depth->arch().kappa, 0.7);
+  auto mode = MakeMode(c, nets);
+  ASSERT_NE(mode, nullptr);
+  EXPECT_EQ(mode->name(), "scat");
+  const auto before = State(*mode);
+  NamedTensors depth_before;
+  for (const auto& [n, t] : CollectState(*nets.depth, "")) depth_before.emplace_back(n, t.clone());
+  const int steps = 5;
+  for (int i = 0; i < steps; ++i) {
+    auto stats = mode->Step(MakeBatch(static_cast<size_t>(i % 4)));
+    ASSERT_TRUE(stats.ok()) << stats.status();
+    EXPECT_TRUE(std::isfinite(stats->loss));
+    EXPECT_TRUE(std::isfinite(stats->extra.at("loss_adv")));
+    const double cos = stats->extra.at("grad_cos");
+    EXPECT_GE(cos, -1.0);
+    EXPECT_LE(cos, 1.0);
+    EXPECT_NE(cos, 0.0);
+    EXPECT_NEAR(stats->extra.at("adv_weight"), std::min(1.0, (i + 1) / 4.0), 1e-12);
+    EXPECT_DOUBLE_EQ(stats->extra.at("buffer_size"), std::min(i + 1, 3));
+    EXPECT_EQ(stats->extra.at("projected"), cos < 0 ? 1.0 : 0.0) << cos;
+    // Per frame ‖Ĩ − x‖ = ε, so the RMS over the batch is ε / sqrt(3·64·64) (clipping aside).
+    EXPECT_NEAR(stats->extra.at("delta_rms"), adversarial::EpsilonAt(135, 64, 64) / std::sqrt(3 * 64 * 64.0), 1e-3);
+    EXPECT_GT(stats->loss, stats->extra.at("loss_clean"));
+  }
+  const auto after = State(*mode);
+  double generator_change = 0;
+  for (const auto& [n, t] : before) {
+    if (n.rfind("scat.generator.", 0) == 0) generator_change += (after.at(n) - t).abs().sum().item<double>();
+  }
+  EXPECT_GT(generator_change, 0.0);
+  EXPECT_EQ(after.at("scat.history.count").item<int64_t>(), 3);
+  EXPECT_EQ(after.at("scat.step").item<int64_t>(), steps);
+  EXPECT_EQ(after.at("scat.cos_hist").slice(0, 0, 40).sum().item<double>(), steps);
+  double depth_change = 0;
+  for (const auto& [n, t] : CollectState(*nets.depth, "")) {
+    for (const auto& [m, u] : depth_before) {
+      if (m == n) depth_change += (t - u).abs().sum().item<double>();
+    }
+  }
+  EXPECT_GT(depth_change, 0.0);
+
+  // The state round-trips into a fresh mode.
+  Nets other = MakeNets(c);
+  auto fresh = MakeMode(c, other);
+  NamedTensors saved;
+  mode->CollectState(&saved);
+  ASSERT_TRUE(fresh->LoadState(saved).ok());
+  const auto reloaded = State(*fresh);
+  ASSERT_EQ(reloaded.size(), after.size());
+  for (const auto& [n, t] : after) EXPECT_TRUE(torch::equal(reloaded.at(n), t)) << n;
+  // A baseline checkpoint's state is not a scat state.
+  NamedTensors none;
+  EXPECT_EQ(fresh->LoadState(none).code(), StatusCode::kFailedPrecondition);
+}
+
+TEST_F(AdversarialModeTest, AdaHasNoBufferNoProjectionNoRamp) {
+  TrainConfig c = Config("ada");
+  c.buffer_push_every_steps = 1;  // ignored outside scat
+  Nets nets = MakeNets(c);
+  EXPECT_DOUBLE_EQ(nets.depth->arch().kappa, 1.0);
+  auto mode = MakeMode(c, nets);
+  ASSERT_NE(mode, nullptr);
+  for (int i = 0; i < 3; ++i) {
+    auto stats = mode->Step(MakeBatch(static_cast<size_t>(i)));
+    ASSERT_TRUE(stats.ok()) << stats.status();
+    EXPECT_EQ(stats->extra.at("buffer_size"), 0.0);
+    EXPECT_EQ(stats->extra.at("projected"), 0.0);
+    EXPECT_EQ(stats->extra.at("adv_weight"), 1.0);
+    EXPECT_NEAR(stats->loss, stats->extra.at("loss_clean") + stats->extra.at("loss_adv"), 1e-9);
+  }
+  mode->OnEpochEnd();
+  EXPECT_EQ(State(*mode).at("scat.history.count").item<int64_t>(), 0);
+}
+
+TEST_F(AdversarialModeTest, DaCorruptsTheNetworkInputsOnly) {
+  auto plain = Dataset();
+  InputCorruption ic;
+  ic.names = {"gaussian_noise"};
+  ic.severities = {5};
+  auto corrupted = Dataset(ic);
+  ASSERT_TRUE(plain.ok() && corrupted.ok());
+  auto a = plain->Get(2, 1), b = corrupted->Get(2, 1), b2 = corrupted->Get(2, 1);
+  ASSERT_TRUE(a.ok() && b.ok() && b2.ok());
+  EXPECT_TRUE(torch::equal(a->frames, b->frames));           // loss targets stay clean
+  EXPECT_TRUE(torch::equal(b->frames_aug, b2->frames_aug));  // a function of (seed, epoch, index)
+  // Severity-5 Gaussian noise has std 0.38 before clipping: the inputs move a lot.
+  const double rms = (b->frames_aug - a->frames_aug).square().mean().sqrt().item<double>();
+  EXPECT_GT(rms, 0.15);
+  // Each frame has its own noise.
+  EXPECT_FALSE(torch::equal(b->frames_aug[0] - a->frames_aug[0], b->frames_aug[1] - a->frames_aug[1]));
+  ic.probability = 0;
+  auto never = Dataset(ic);
+  auto c = never->Get(2, 1);
+  EXPECT_TRUE(torch::equal(c->frames_aug, a->frames_aug));
+}
+
+TEST_F(AdversarialModeTest, ScatTrainWritesTheCosineHistogramAndDescribesTheModel) {
+  const std::string out = *dir_ / "run";
+  auto r = testing::Exec(testing::BinDir() + "/scat-train --data " + (*dir_ / "data") + " --output " + out +
+                         " --set data.train_split=" + (*dir_ / "train.txt") +
+                         " --set train.mode=scat --set model.width=64 --set model.height=64 --set train.batch_size=2"
+                         " --set train.max_steps=3 --set train.threads=1 --set train.num_workers=1 --set data.val_split=none"
+                         " --set output.plot=false --set output.log_every_steps=1 --set scat.buffer_push_every_steps=2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto hist = ReadFile(out + "/grad_cos.json");
+  ASSERT_TRUE(hist.ok()) << hist.status();
+  const auto j = nlohmann::json::parse(*hist);
+  EXPECT_EQ(j["total"].get<int64_t>(), 3);
+  EXPECT_TRUE(fs::exists(out + "/grad_cos.png"));
+  auto meta = ReadCheckpointMetadata(out + "/last.ckpt");
+  ASSERT_TRUE(meta.ok()) << meta.status();
+  EXPECT_EQ(meta->training_mode, "scat");
+  EXPECT_DOUBLE_EQ(meta->architecture.kappa, 0.7);
+  const auto& a = meta->hyperparameters["adversarial"];
+  EXPECT_DOUBLE_EQ(a["kappa"].get<double>(), 0.7);
+  EXPECT_NEAR(a["epsilon"].get<double>(), adversarial::EpsilonAt(135, 64, 64), 1e-9);
+  EXPECT_EQ(a["buffer"]["push_every_steps"].get<int64_t>(), 2);
+  EXPECT_TRUE(a["components"]["projection"].get<bool>());
+  // Every logged step carries its cosine.
+  auto log = ReadFile(out + "/log.jsonl");
+  ASSERT_TRUE(log.ok());
+  int with_cos = 0;
+  std::stringstream lines(*log);
+  for (std::string line; std::getline(lines, line);) {
+    auto rec = nlohmann::json::parse(line, nullptr, false);
+    if (rec.is_object() && rec.contains("grad_cos")) ++with_cos;
+  }
+  EXPECT_EQ(with_cos, 3);
+}
+
+TEST_F(AdversarialModeTest, UnknownModeAndBadDaSettingsAreRefused) {
+  TrainConfig c = Config("magic");
+  EXPECT_EQ(ValidateConfig(c).code(), StatusCode::kInvalidArgument);
+  c = Config("da");
+  c.da_probability = 1.5;
+  EXPECT_EQ(ValidateConfig(c).code(), StatusCode::kInvalidArgument);
+  const std::string out = *dir_ / "bad_da";
+  auto r = testing::Exec(testing::BinDir() + "/scat-train --data " + (*dir_ / "data") + " --output " + out +
+                         " --set data.train_split=" + (*dir_ / "train.txt") +
+                         " --set train.mode=da --set da.corruptions=fog,smoke --set model.width=64 --set model.height=64"
+                         " --set train.batch_size=2 --set train.max_steps=1 --set data.val_split=none 2>&1");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("smoke"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace scat::train

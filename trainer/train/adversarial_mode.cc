@@ -1,0 +1,303 @@
+// The adversarial training modes (REFERENCE §1):
+//
+//   ada   the current generator perturbs every sample; adversarial weight constant; no
+//         surgery; κ = model.kappa
+//   scat  + SDN (κ = scat.kappa, applied when the trainer builds the depth network), the
+//         history buffer, the PCGrad projection and the warm-up ramp, each switchable
+//
+// One step on a batch (B samples, F frames each):
+//   1. clean branch: SelfSupervisedForward(network inputs) → L_clean; backward → g_clean (θ).
+//   2. perturbation: each sample gets one generator (the current one, or for a share
+//      scat.history_fraction of the batch one of j snapshots drawn from the buffer, split
+//      evenly); every frame of the sample gets its own z ~ N(0, 1), δ = g(z [, x]) and
+//      Ĩ = ProjectPerturbation(x, δ, ε) (‖Ĩ − x‖₂ = ε per frame).
+//   3. adversarial branch: SelfSupervisedForward(Ĩ), warping the clean sources onto the
+//      clean target → L_adv; backward → g_adv (θ) and ∇φ L_adv (current generator).
+//   4. c = cos(g_clean, g_adv), every step (two backward passes, not three), into the
+//      histogram; with projection on and c < 0, g_adv ← PCGrad(g_adv, g_clean).
+//   5. θ ← Adam(g_clean + w·g_adv), w = scat.adversarial_weight · min(1, step / ramp_steps)
+//      (ramp on) — the gradient of L_p = L_clean + w·L_adv.
+//   6. φ ← Adam(−∇φ L_adv): gradient ascent on the adversarial branch's loss (its
+//      photometric term plus the 1e-3 smoothness term of the same backward pass).
+//   7. buffer on: the current generator is pushed every scat.buffer_push_every_steps steps,
+//      or at each epoch end when that is 0 (the paper).
+//
+// Checkpoint state ("train." prefix added by the trainer): adam.*, generator_adam.*,
+// scat.generator.*, scat.history.*, scat.step, scat.cos_hist.
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/checkpoint/module_state.h"
+#include "core/io/file.h"
+#include "trainer/adversarial/cosine_histogram.h"
+#include "trainer/adversarial/generator_history.h"
+#include "trainer/adversarial/gradient_surgery.h"
+#include "trainer/adversarial/noise_generator.h"
+#include "trainer/adversarial/perturbation.h"
+#include "trainer/train/mode.h"
+#include "trainer/train/optimizer_state.h"
+#include "trainer/train/self_supervised.h"
+
+namespace scat::train {
+namespace {
+
+namespace adv = scat::adversarial;
+
+constexpr const char* kGenerator = "scat.generator.";
+constexpr const char* kHistory = "scat.history.";
+
+struct Components {
+  bool buffer = false, projection = false, ramp = false;
+};
+
+Components ComponentsOf(const TrainConfig& c) {
+  if (c.mode != "scat") return {};
+  return {c.buffer, c.projection, c.ramp};
+}
+
+adv::NoiseGenerator MakeGenerator(const TrainConfig& c, const torch::Device& device) {
+  adv::NoiseGeneratorOptions o;
+  o.hidden = c.generator_channels;
+  o.image_conditioned = c.generator == "image";
+  adv::NoiseGenerator g(o);
+  g->to(device);
+  return g;
+}
+
+adv::GradientList Gradients(const std::vector<torch::Tensor>& params) {
+  adv::GradientList g;
+  g.reserve(params.size());
+  for (const auto& p : params) g.push_back(p.grad().defined() ? p.grad().clone() : torch::zeros_like(p));
+  return g;
+}
+
+class AdversarialMode : public TrainingMode {
+ public:
+  explicit AdversarialMode(ModeContext c)
+      : c_(std::move(c)),
+        parts_(ComponentsOf(c_.config)),
+        loss_options_(LossOptionsOf(c_.config)),
+        format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
+        epsilon_(adv::EpsilonAt(c_.config.epsilon, c_.config.width, c_.config.height)),
+        theta_(NetworkParameters(c_.depth, c_.pose)),
+        adam_(theta_, torch::optim::AdamOptions(c_.config.learning_rate)),
+        generator_(MakeGenerator(c_.config, c_.device)),
+        generator_adam_(generator_->parameters(), torch::optim::AdamOptions(c_.config.generator_lr)),
+        history_(c_.config.buffer_size) {
+    if (c_.config.channels_last) {
+      ToChannelsLast(*c_.depth);
+      ToChannelsLast(*c_.pose);
+    }
+    spdlog::info("{} mode: epsilon {:.2f} at {}x{} ({} at 640x192), kappa {}, buffer {}, projection {}, ramp {}", c_.config.mode,
+                 epsilon_, c_.config.width, c_.config.height, c_.config.epsilon, EffectiveKappa(c_.config), parts_.buffer,
+                 parts_.projection, parts_.ramp);
+  }
+
+  std::string name() const override { return c_.config.mode; }
+
+  StatusOr<StepStats> Step(const Batch& batch) override {
+    StepStats stats;
+    try {
+      c_.depth->train();
+      c_.pose->train();
+      const auto t0 = std::chrono::steady_clock::now();
+      auto clean = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_);
+      const double loss_clean = clean.loss.total.item<double>();
+      stats.forward_s = SecondsSince(t0);
+      if (!std::isfinite(loss_clean)) return FailedPreconditionError("the clean loss is not finite; step skipped");
+      auto t1 = std::chrono::steady_clock::now();
+      adam_.zero_grad();
+      clean.loss.total.backward();
+      clean = {};
+      const adv::GradientList g_clean = Gradients(theta_);
+      adam_.zero_grad();
+      generator_adam_.zero_grad();
+      stats.backward_s = SecondsSince(t1);
+
+      auto t2 = std::chrono::steady_clock::now();
+      int from_current = 0;
+      double delta_rms = 0;
+      torch::Tensor perturbed = Perturb(batch.frames_aug, &from_current, &delta_rms);
+      auto adversarial = SelfSupervisedForward(c_.depth, c_.pose, perturbed, batch, c_.frame_ids, loss_options_, format_);
+      const double loss_adv = adversarial.loss.total.item<double>();
+      stats.forward_s += SecondsSince(t2);
+      if (!std::isfinite(loss_adv)) {
+        adam_.zero_grad();
+        return FailedPreconditionError("the adversarial loss is not finite; step skipped");
+      }
+      auto t3 = std::chrono::steady_clock::now();
+      adversarial.loss.total.backward();
+      adversarial = {};
+      perturbed = torch::Tensor();
+      adv::GradientList g_adv = Gradients(theta_);
+      stats.backward_s += SecondsSince(t3);
+
+      auto t4 = std::chrono::steady_clock::now();
+      adv::SurgeryResult surgery;
+      if (parts_.projection) {
+        surgery = adv::ProjectConflicting(&g_adv, g_clean);
+      } else {
+        surgery.cosine = adv::Cosine(g_adv, g_clean);
+      }
+      cosines_.Add(surgery.cosine);
+      const double w = AdversarialWeight();
+      {
+        torch::NoGradGuard no_grad;
+        for (size_t i = 0; i < theta_.size(); ++i) theta_[i].mutable_grad() = g_clean[i].add(g_adv[i], w);
+      }
+      adam_.step();
+      if (from_current > 0) {
+        torch::NoGradGuard no_grad;
+        for (auto& p : generator_->parameters()) {
+          if (p.grad().defined()) p.mutable_grad().neg_();
+        }
+        generator_adam_.step();
+      }
+      ++step_;
+      if (parts_.buffer && c_.config.buffer_push_every_steps > 0 && step_ % c_.config.buffer_push_every_steps == 0) {
+        history_.Push(generator_);
+      }
+      stats.optimizer_s = SecondsSince(t4);
+
+      stats.loss = loss_clean + w * loss_adv;
+      stats.extra["loss_clean"] = loss_clean;
+      stats.extra["loss_adv"] = loss_adv;
+      stats.extra["grad_cos"] = surgery.cosine;
+      stats.extra["grad_cos_mean"] = cosines_.mean();
+      stats.extra["projected"] = surgery.projected ? 1.0 : 0.0;
+      stats.extra["adv_weight"] = w;
+      stats.extra["delta_rms"] = delta_rms;
+      stats.extra["buffer_size"] = static_cast<double>(history_.size());
+    } catch (const c10::Error& e) {
+      return InternalError(std::string("training step failed: ") + e.what_without_backtrace());
+    }
+    return stats;
+  }
+
+  void SetLearningRate(double lr) override { train::SetLearningRate(&adam_, lr); }
+
+  void CollectState(NamedTensors* out) const override {
+    CollectAdamState(adam_, "adam", out);
+    CollectAdamState(generator_adam_, "generator_adam", out);
+    for (auto& [n, t] : scat::CollectState(*generator_, kGenerator)) out->emplace_back(n, t);
+    history_.Collect(kHistory, generator_, out);
+    out->emplace_back("scat.step", torch::tensor(step_, torch::kLong));
+    out->emplace_back("scat.cos_hist", cosines_.State());
+  }
+
+  Status LoadState(const NamedTensors& in) override {
+    torch::Tensor step, hist;
+    for (const auto& [n, t] : in) {
+      if (n == "scat.step") step = t;
+      if (n == "scat.cos_hist") hist = t;
+    }
+    if (!step.defined() || !hist.defined()) {
+      return FailedPreconditionError("the checkpoint holds no " + c_.config.mode + " state (scat.step, scat.cos_hist)");
+    }
+    RETURN_IF_ERROR(scat::LoadState(*generator_, in, kGenerator));
+    RETURN_IF_ERROR(history_.Load(kHistory, in, generator_));
+    RETURN_IF_ERROR(cosines_.Load(hist));
+    RETURN_IF_ERROR(LoadAdamState(&adam_, "adam", in));
+    RETURN_IF_ERROR(LoadAdamState(&generator_adam_, "generator_adam", in));
+    step_ = step.item<int64_t>();
+    return Status::Ok();
+  }
+
+  void OnEpochEnd() override {
+    if (parts_.buffer && c_.config.buffer_push_every_steps == 0) history_.Push(generator_);
+  }
+
+  Status Finish(const std::string& dir) override {
+    if (cosines_.total() == 0) return Status::Ok();
+    const std::string base = (std::filesystem::path(dir) / "grad_cos").string();
+    RETURN_IF_ERROR(WriteFileAtomic(base + ".json", cosines_.ToJson().dump(2) + "\n"));
+    const std::string title = c_.config.mode + (parts_.projection ? " (PCGrad on)" : " (no projection)");
+    RETURN_IF_ERROR(cosines_.WritePng(base + ".png", title));
+    spdlog::info("gradient cosine over {} steps: mean {:.3f}, {:.1f}% negative; wrote {}.png", cosines_.total(), cosines_.mean(),
+                 100.0 * cosines_.fraction_negative(), base);
+    return Status::Ok();
+  }
+
+ private:
+  double AdversarialWeight() const {
+    double w = c_.config.adversarial_weight;
+    if (parts_.ramp) w *= std::min(1.0, static_cast<double>(step_ + 1) / static_cast<double>(c_.config.ramp_steps));
+    return w;
+  }
+
+  // The perturbed network inputs (B, F, 3, H, W); see step 2 above. *from_current: samples
+  // the current generator perturbed; *delta_rms: RMS of Ĩ − x per element over the batch.
+  torch::Tensor Perturb(const torch::Tensor& inputs, int* from_current, double* delta_rms) {
+    const int64_t B = inputs.size(0), F = inputs.size(1);
+    std::vector<int> owner(static_cast<size_t>(B), -1);  // -1: current generator
+    if (parts_.buffer && history_.size() > 0) {
+      const auto picks = history_.Sample(c_.config.buffer_samples);
+      const int64_t n_hist = std::min<int64_t>(B - 1, std::llround(static_cast<double>(B) * c_.config.history_fraction));
+      if (!picks.empty() && n_hist > 0) {
+        const auto perm = torch::randperm(B, torch::kLong);
+        for (int64_t i = 0; i < n_hist; ++i) owner[perm[i].item<int64_t>()] = static_cast<int>(picks[i % picks.size()]);
+      }
+    }
+    std::vector<int> groups = {-1};
+    for (int o : owner) {
+      if (std::find(groups.begin(), groups.end(), o) == groups.end()) groups.push_back(o);
+    }
+    std::vector<torch::Tensor> parts;
+    std::vector<int64_t> order;
+    double sq = 0;
+    *from_current = 0;
+    for (int g : groups) {
+      std::vector<int64_t> idx;
+      for (int64_t b = 0; b < B; ++b) {
+        if (owner[static_cast<size_t>(b)] == g) idx.push_back(b);
+      }
+      if (idx.empty()) continue;
+      const auto index = torch::tensor(idx, torch::kLong).to(inputs.device());
+      const int64_t n = static_cast<int64_t>(idx.size());
+      const auto x = inputs.index_select(0, index).reshape({n * F, inputs.size(2), inputs.size(3), inputs.size(4)});
+      const auto z = torch::randn_like(x);
+      torch::Tensor delta;
+      if (g < 0) {
+        delta = generator_->forward(z, x);
+        *from_current = static_cast<int>(n);
+      } else {
+        delta = history_.Apply(static_cast<size_t>(g), generator_, z, x);
+      }
+      auto p = adv::ProjectPerturbation(x, delta, epsilon_).images;
+      sq += (p.detach() - x).square().sum().item<double>();
+      parts.push_back(p.reshape({n, F, inputs.size(2), inputs.size(3), inputs.size(4)}));
+      order.insert(order.end(), idx.begin(), idx.end());
+    }
+    *delta_rms = std::sqrt(sq / static_cast<double>(inputs.numel()));
+    const auto stacked = torch::cat(parts, 0);
+    const auto inverse = torch::argsort(torch::tensor(order, torch::kLong)).to(inputs.device());
+    return stacked.index_select(0, inverse);
+  }
+
+  ModeContext c_;
+  Components parts_;
+  loss::MonodepthLossOptions loss_options_;
+  torch::MemoryFormat format_;
+  double epsilon_;
+  std::vector<torch::Tensor> theta_;
+  torch::optim::Adam adam_;
+  adv::NoiseGenerator generator_;
+  torch::optim::Adam generator_adam_;
+  adv::GeneratorHistory history_;
+  adv::CosineHistogram cosines_;
+  int64_t step_ = 0;
+};
+
+}  // namespace
+
+StatusOr<std::unique_ptr<TrainingMode>> MakeAdversarialMode(ModeContext context) {
+  if (context.config.mode != "ada" && context.config.mode != "scat") {
+    return InvalidArgumentError("'" + context.config.mode + "' is not an adversarial mode (ada, scat)");
+  }
+  return std::unique_ptr<TrainingMode>(new AdversarialMode(std::move(context)));
+}
+
+}  // namespace scat::train
