@@ -1,8 +1,9 @@
 // bench-synth: TinyCity rendering speed.
 //
-//   bench-synth [--width 640] [--height 192] [--frames 200] [--threads 0] [--seed 1]
+//   bench-synth [--width 640] [--height 192] [--frames 100] [--threads 0] [--seed 1]
 //
-// Prints frames/s of (a) rendering alone, one frame at a time on `threads` workers (the
+// Prints frames/s of (a) rendering alone (Renderer::RenderInto, reusing the frame's
+// buffers as scat-synth's workers do), one frame at a time on `threads` workers (the
 // issue's ≥100 frames/s target at 640x192), (b) the same on one thread (the baseline, same
 // run), and (c) render + PNG encode of image and depth, frames spread over the workers as
 // scat-synth does (no disk writes), for the left camera alone and for the stereo pair
@@ -57,7 +58,11 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     const double cpu0 = CpuSeconds();
     size_t checksum = 0;
-    for (int f = 0; f < n; ++f) checksum += r.Render(f).bgr.at<uint8_t>(so.height / 2, so.width / 2);
+    synth::RenderedFrame fr;
+    for (int f = 0; f < n; ++f) {
+      r.RenderInto(scene->trajectory[f], &fr);
+      checksum += fr.bgr.at<uint8_t>(so.height / 2, so.width / 2);
+    }
     const double fps = n / Seconds(t0);
     (pass == 0 ? multi : single) = fps;
     const double cpu_ms = (CpuSeconds() - cpu0) * 1e3 / n;
@@ -74,10 +79,11 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     const double cpu0 = CpuSeconds();
     auto work = [&] {
+      synth::RenderedFrame fr;
       for (int f; (f = next.fetch_add(1)) < n;) {
         for (int cam = 0; cam < cameras; ++cam) {
           const synth::CameraState& left = scene->trajectory[f];
-          auto fr = r1.RenderAt(cam ? synth::RightCamera(left) : left);
+          r1.RenderInto(cam ? synth::RightCamera(left) : left, &fr);
           auto png = EncodePng(fr.bgr);
           auto d16 = DepthToUint16(fr.depth);
           auto dpng = EncodePng(*d16);

@@ -94,11 +94,12 @@ Status WriteSequence(const TinyCityOptions& o, const Scene& scene, const std::st
   std::mutex mu;
   Status first_error;
   auto work = [&] {
+    RenderedFrame r;  // reused: this worker's frames all have the same size
     for (int f; (f = next.fetch_add(1)) < o.frames;) {
       Status st;
       for (char side : sides) {
         const CameraState& left = scene.trajectory[f];
-        RenderedFrame r = renderer.RenderAt(side == 'r' ? RightCamera(left) : left);
+        renderer.RenderInto(side == 'r' ? RightCamera(left) : left, &r);
         st = WritePng(kitti::ImagePath(o.output, folder, f, side), r.bgr);
         if (st.ok()) st = WriteDepthPng(kitti::DepthGtPath(o.output, folder, f, side), r.depth);
         if (!st.ok()) break;

@@ -257,7 +257,14 @@ Renderer::Renderer(const Scene* scene, RenderOptions options) : scene_(scene), o
 RenderedFrame Renderer::Render(int frame) const { return RenderAt(scene_->trajectory.at(frame)); }
 
 RenderedFrame Renderer::RenderAt(const CameraState& cam) const {
+  RenderedFrame out;
+  RenderInto(cam, &out);
+  return out;
+}
+
+void Renderer::RenderInto(const CameraState& cam, RenderedFrame* out_frame) const {
   const Scene& s = *scene_;
+  RenderedFrame& out = *out_frame;
   Camera c;
   c.o = V(cam.x, cam.y, cam.z);
   c.r = V(std::cos(cam.yaw), 0, -std::sin(cam.yaw));
@@ -273,7 +280,6 @@ RenderedFrame Renderer::RenderAt(const CameraState& cam) const {
   BinObjects(s, c, false, &prim);
   BinObjects(s, c, true, &shad);
 
-  RenderedFrame out;
   out.bgr.create(c.h, c.w, CV_8UC3);
   out.depth.create(c.h, c.w, CV_32FC1);
   out.label.create(c.h, c.w, CV_8UC1);
@@ -289,7 +295,6 @@ RenderedFrame Renderer::RenderAt(const CameraState& cam) const {
   for (int i = 1; i < threads; ++i) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
-  return out;
 }
 
 }  // namespace scat::synth

@@ -38,6 +38,10 @@ class Renderer {
   RenderedFrame Render(int frame) const;
   // Any camera state (street frame), e.g. for tests of known geometry.
   RenderedFrame RenderAt(const CameraState& camera) const;
+  // The same into *out, reusing its buffers when they already have the frame's size: a
+  // loop over frames then writes to memory it has touched before instead of fresh pages.
+  // REQUIRES: out's matrices do not share their data with other cv::Mat headers.
+  void RenderInto(const CameraState& camera, RenderedFrame* out) const;
 
  private:
   const Scene* scene_;
