@@ -44,7 +44,7 @@ mkdir -p "$OUT" "$(dirname "$RESULTS")"
 # Data: TinyCity at the training size, and its test split corrupted once (KITTI-C layout).
 DATA="$OUT/tinycity"
 if [ ! -f "$DATA/splits/test_files.txt" ]; then
-  "$BIN/scat-synth" --output "$DATA" --sequences "$SEQUENCES" --frames "$FRAMES" --width "$W" --height "$H" --seed 2026
+  "$BIN/scat-synth" --output "$DATA" --sequences "$SEQUENCES" --frames "$FRAMES" --width "$W" --height "$H" --seed 2026 --no-stereo
 fi
 TEST_SPLIT="$OUT/test_subset.txt"
 total=$(wc -l < "$DATA/splits/test_files.txt")
