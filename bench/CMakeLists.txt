@@ -9,3 +9,7 @@ foreach(src ${SCAT_BENCH_SOURCES})
   scat_binary(${name} ${src})
   target_link_libraries(${name} PRIVATE benchmark::benchmark scat_trainer)
 endforeach()
+# bench-serve runs the server in process: it links the server's library too.
+if(TARGET bench-serve)
+  target_link_libraries(bench-serve PRIVATE scat_server)
+endif()

@@ -10,7 +10,9 @@
 //   scat-client stream   --server HOST:PORT --input DIR [--output DIR] [--repeat N]
 //                        a folder of frames as one stream: fps and latency
 //   scat-client reload   --server HOST:PORT [--checkpoint NAME]
-//   (--token-file FILE sends the server's bearer token)
+//   scat-client probe    --server HOST:PORT              the latest live robustness probe
+//   (--token-file FILE sends the server's bearer token; --tls-ca CA.pem [--tls-cert C.pem
+//    --tls-key K.pem] speak TLS / mutual TLS, --tls with the system's roots)
 //
 // Errors print the gRPC status name and message and exit 1 (2 for bad arguments).
 #include <CLI/CLI.hpp>
@@ -159,6 +161,8 @@ int Estimate(const DepthClient& c, const std::string& input, const std::string& 
   return failed == 0 ? 0 : 1;
 }
 
+void PrintReport(const pb::StressReport& r);
+
 int Stress(const DepthClient& c, const std::string& input, const std::string& gt, const std::string& corruptions,
            const std::string& severities, uint32_t seed) {
   pb::StressTestRequest req;
@@ -190,6 +194,11 @@ int Stress(const DepthClient& c, const std::string& input, const std::string& gt
       &r);
   std::fprintf(stderr, "\n");
   if (!s.ok()) return Fail("StressTest", s);
+  PrintReport(r);
+  return 0;
+}
+
+void PrintReport(const pb::StressReport& r) {
   std::printf("model %s (%s), %d cases in %.2f s, scored against the %s\n", r.model().model_id().c_str(),
               r.model().version().c_str(), r.cases_size(), r.total_seconds(),
               r.reference() == "ground_truth" ? "ground truth" : "clean prediction");
@@ -198,7 +207,6 @@ int Stress(const DepthClient& c, const std::string& input, const std::string& gt
     std::printf("%-18s %8.3f %8.3f %8.3f %8.1f %8.1f\n", k.corruption().c_str(), k.abs_rel(), k.a1(), k.dee(),
                 100 * k.ce(), 100 * k.rr());
   std::printf("DEE clean %.3f   mCE %.2f   mRR %.2f\n", r.dee_clean(), r.mce(), r.mrr());
-  return 0;
 }
 
 int Bench(const DepthClient& c, const std::string& input, const std::string& synthetic, int concurrency,
@@ -348,8 +356,13 @@ int main(int argc, char** argv) {
   ClientOptions opts;
   app.add_option("--server", opts.server, "host:port of scat-serve")->capture_default_str();
   app.add_option("--timeout", opts.timeout_seconds, "deadline of each call, seconds")->capture_default_str();
-  std::string token_file;
+  std::string token_file, tls_ca, tls_cert, tls_key;
   app.add_option("--token-file", token_file, "file with the server's bearer token");
+  app.add_flag("--tls", opts.use_tls, "TLS with the system's root certificates");
+  app.add_option("--tls-ca", tls_ca, "PEM CA of the server's certificate (TLS on)");
+  app.add_option("--tls-cert", tls_cert, "PEM client certificate (mutual TLS)");
+  app.add_option("--tls-key", tls_key, "PEM private key of --tls-cert");
+  app.add_option("--tls-server-name", opts.tls_server_name, "name to check the server's certificate against");
 
   auto* health = app.add_subcommand("health", "exit 0 only when the server is ready");
   auto* info = app.add_subcommand("info", "print the model's metadata");
@@ -389,6 +402,8 @@ int main(int argc, char** argv) {
   stream->add_option("--output", output, "write <name>_depth.png here (first pass only)");
   stream->add_option("--repeat", repeat, "send the frames this many times")->capture_default_str();
 
+  auto* probe = app.add_subcommand("probe", "the latest live robustness probe result");
+
   auto* reload = app.add_subcommand("reload", "ask the server to load a checkpoint from its model directory");
   std::string checkpoint;
   reload->add_option("--checkpoint", checkpoint, "file in the model directory (default: the current one)");
@@ -406,12 +421,25 @@ int main(int argc, char** argv) {
     while (!opts.bearer_token.empty() && std::isspace(static_cast<unsigned char>(opts.bearer_token.back())))
       opts.bearer_token.pop_back();
   }
+  if (std::string err; !LoadTlsFiles(tls_ca, tls_cert, tls_key, &opts, &err)) {
+    std::fprintf(stderr, "scat-client: %s\n", err.c_str());
+    return 2;
+  }
   DepthClient client(opts);
   if (*health) return HealthCmd(client);
   if (*info) return Info(client);
   if (*estimate) return Estimate(client, input, output, formats, scale);
   if (*stress) return Stress(client, input, gt, corruptions, severities, seed);
   if (*stream) return Stream(client, input, output, repeat);
+  if (*probe) {
+    pb::GetProbeResultsResponse r;
+    grpc::Status s = client.GetProbeResults(&r);
+    if (!s.ok()) return Fail("GetProbeResults", s);
+    std::printf("probe run %llu finished %s over %u canary frame(s)\n", static_cast<unsigned long long>(r.run()),
+                r.finished_at().c_str(), r.canary_frames());
+    PrintReport(r.report());
+    return 0;
+  }
   if (*bench) return Bench(client, input, synthetic, concurrency, seconds, requests);
   if (*reload) {
     pb::ReloadModelResponse r;

@@ -16,7 +16,7 @@ PACKAGES=(
   # libraries we use instead of writing our own
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libssl-dev
   # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev openssl
   # python client and its tests
   python3 python3-grpcio python3-protobuf python3-numpy
 )

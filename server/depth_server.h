@@ -2,8 +2,11 @@
 // manager, batcher, the DepthService, grpc.health.v1 and reflection on one gRPC server.
 //
 // Lifecycle:
-//   Create()            binds the ports and serves health: live = SERVING, ready = NOT_SERVING
-//   LoadInitialModel()  loads + warms up options.model_path, then ready = SERVING
+//   Create()            binds the ports and serves health: live = SERVING, ready = NOT_SERVING;
+//                       plaintext, TLS or mutual TLS as the options say; the live probe's
+//                       thread starts (it sends frames only while ready)
+//   LoadInitialModel()  loads + warms up options.model_path, then ready = SERVING; starts the
+//                       model-file watcher when watch_interval_seconds > 0
 //   BeginDrain()        ready = NOT_SERVING, frames refused with UNAVAILABLE
 //   Shutdown()          in-flight calls get drain_grace_seconds to finish, then the batcher
 //                       stops; idempotent, also run by the destructor
@@ -15,6 +18,7 @@
 #include <grpcpp/server.h>
 #include <prometheus/exposer.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 
@@ -22,7 +26,9 @@
 #include "server/engine/batcher.h"
 #include "server/engine/depth_engine.h"
 #include "server/engine/model_manager.h"
+#include "server/engine/model_watcher.h"
 #include "server/metrics/metrics_reporter.h"
+#include "server/probe/live_probe.h"
 #include "server/rpc/depth_service.h"
 
 namespace scat::serve {
@@ -50,6 +56,7 @@ class DepthServer {
   MetricsReporter& metrics() { return *metrics_; }
   ModelManager& models() { return *models_; }
   Batcher& batcher() { return *batcher_; }
+  LiveProbe& probe() { return *probe_; }
   const ServerOptions& options() const { return options_; }
 
  private:
@@ -63,9 +70,12 @@ class DepthServer {
   std::unique_ptr<ModelManager> models_;
   std::unique_ptr<Batcher> batcher_;
   std::unique_ptr<DepthEngine> engine_;
+  std::unique_ptr<LiveProbe> probe_;
   std::unique_ptr<DepthServiceImpl> service_;
   std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<ModelWatcher> watcher_;
   int port_ = 0, metrics_port_ = -1;
+  std::atomic<bool> ready_{false};  // what SetReady last set (the probe reads it)
   std::mutex shutdown_mu_;
   bool shut_down_ = false;  // guarded by shutdown_mu_
 };

@@ -60,6 +60,21 @@ int main(int argc, char** argv) {
                                  "file with the bearer token clients must send (default: no authentication)");
   auto* o_scope = app.add_option("--auth-scope", flags.auth_scope, "RPCs needing the token: all or admin")
                       ->capture_default_str();
+  auto* o_watch = app.add_option("--watch-interval-seconds", flags.watch_interval_seconds,
+                                 "poll the model file and reload it when it changes (0 = off)")
+                      ->capture_default_str();
+  auto* o_cert = app.add_option("--tls-cert", flags.tls_cert_file, "PEM certificate chain (TLS on)");
+  auto* o_key = app.add_option("--tls-key", flags.tls_key_file, "PEM private key of --tls-cert");
+  auto* o_ca = app.add_option("--tls-client-ca", flags.tls_client_ca_file,
+                              "PEM CA that client certificates must chain to (mutual TLS)");
+  auto* o_req = app.add_flag("--tls-require-client-cert", flags.tls_require_client_cert,
+                             "refuse clients without a valid certificate");
+  auto* o_pint = app.add_option("--probe-interval-seconds", flags.probe.interval_seconds,
+                                "live robustness probe every N s (0 = off)")
+                     ->capture_default_str();
+  auto* o_pdir = app.add_option("--probe-canary-dir", flags.probe.canary_dir, "folder of canary frames for the probe");
+  auto* o_pmrr = app.add_option("--probe-min-mrr", flags.probe.min_mrr, "warn when the probe's mRR (x100) is below")
+                     ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug (one line per request), info, warn, error")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -68,7 +83,7 @@ int main(int argc, char** argv) {
   ServerOptions options;
   if (!config.empty()) {
     if (Status s = ApplyYamlFile(config, &options); !s.ok()) {
-      spdlog::error("{}", s.ToString());
+      spdlog::error("event=startup_failed error=\"{}\"", s.ToString());
       return 2;
     }
   }
@@ -92,13 +107,21 @@ int main(int argc, char** argv) {
   if (given(o_warm)) options.warmup_runs = flags.warmup_runs;
   if (given(o_token)) options.auth_token_file = flags.auth_token_file;
   if (given(o_scope)) options.auth_scope = flags.auth_scope;
+  if (given(o_watch)) options.watch_interval_seconds = flags.watch_interval_seconds;
+  if (given(o_cert)) options.tls_cert_file = flags.tls_cert_file;
+  if (given(o_key)) options.tls_key_file = flags.tls_key_file;
+  if (given(o_ca)) options.tls_client_ca_file = flags.tls_client_ca_file;
+  if (given(o_req)) options.tls_require_client_cert = flags.tls_require_client_cert;
+  if (given(o_pint)) options.probe.interval_seconds = flags.probe.interval_seconds;
+  if (given(o_pdir)) options.probe.canary_dir = flags.probe.canary_dir;
+  if (given(o_pmrr)) options.probe.min_mrr = flags.probe.min_mrr;
   if (Status s = options.Validate(); !s.ok()) {
-    spdlog::error("{}", s.ToString());
+    spdlog::error("event=startup_failed error=\"{}\"", s.ToString());
     return 2;
   }
 
   const int torch_threads = ConfigureTorchThreads(options.torch_threads);
-  spdlog::info("LibTorch intra-op threads: {}", torch_threads);
+  spdlog::info("event=torch_threads threads={}", torch_threads);
 
   // Block the stop signals before any thread starts, so that only sigwait() sees them.
   sigset_t stop_signals;
@@ -109,7 +132,7 @@ int main(int argc, char** argv) {
 
   auto server = DepthServer::Create(options);
   if (!server.ok()) {
-    spdlog::error("{}", server.status().ToString());
+    spdlog::error("event=startup_failed error=\"{}\"", server.status().ToString());
     return 1;
   }
   DepthServer& srv = **server;
@@ -118,14 +141,14 @@ int main(int argc, char** argv) {
     int sig = 0;
     sigwait(&stop_signals, &sig);
     if (sig == 0) return;
-    spdlog::info("signal {}: draining (grace {} s)", sig, options.drain_grace_seconds);
+    spdlog::info("event=signal signal={} grace_s={}", sig, options.drain_grace_seconds);
     srv.BeginDrain();
     if (options.drain_delay_seconds > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(options.drain_delay_seconds));
     srv.Shutdown();
   });
   if (Status s = srv.LoadInitialModel(); !s.ok()) {
-    spdlog::error("{}", s.ToString());
+    spdlog::error("event=startup_failed error=\"{}\"", s.ToString());
     pthread_kill(watcher.native_handle(), SIGTERM);
     watcher.join();
     return 2;

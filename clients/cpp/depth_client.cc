@@ -38,7 +38,16 @@ DepthClient::DepthClient(const ClientOptions& options) : options_(options) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(options.max_message_bytes);
   args.SetMaxSendMessageSize(options.max_message_bytes);
-  channel_ = grpc::CreateCustomChannel(options.server, grpc::InsecureChannelCredentials(), args);
+  std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
+  if (options.use_tls || !options.tls_ca_pem.empty() || !options.tls_cert_pem.empty()) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = options.tls_ca_pem;
+    ssl.pem_cert_chain = options.tls_cert_pem;
+    ssl.pem_private_key = options.tls_key_pem;
+    creds = grpc::SslCredentials(ssl);
+    if (!options.tls_server_name.empty()) args.SetSslTargetNameOverride(options.tls_server_name);
+  }
+  channel_ = grpc::CreateCustomChannel(options.server, creds, args);
   stub_ = pb::DepthService::NewStub(channel_);
   health_ = grpc::health::v1::Health::NewStub(channel_);
 }
@@ -87,6 +96,11 @@ grpc::Status DepthClient::ReloadModel(const std::string& checkpoint, pb::ReloadM
   return stub_->ReloadModel(ctx.get(), req, response);
 }
 
+grpc::Status DepthClient::GetProbeResults(pb::GetProbeResultsResponse* response) const {
+  auto ctx = NewContext();
+  return stub_->GetProbeResults(ctx.get(), pb::GetProbeResultsRequest(), response);
+}
+
 grpc::Status DepthClient::HealthCheck(const std::string& service,
                                       grpc::health::v1::HealthCheckResponse::ServingStatus* status) const {
   auto ctx = NewContext();
@@ -96,6 +110,25 @@ grpc::Status DepthClient::HealthCheck(const std::string& service,
   grpc::Status s = health_->Check(ctx.get(), req, &resp);
   *status = s.ok() ? resp.status() : grpc::health::v1::HealthCheckResponse::UNKNOWN;
   return s;
+}
+
+bool LoadTlsFiles(const std::string& ca_path, const std::string& cert_path, const std::string& key_path,
+                  ClientOptions* options, std::string* error) {
+  if (cert_path.empty() != key_path.empty()) {
+    *error = "--tls-cert and --tls-key go together";
+    return false;
+  }
+  const std::pair<const std::string*, std::string*> files[] = {
+      {&ca_path, &options->tls_ca_pem}, {&cert_path, &options->tls_cert_pem}, {&key_path, &options->tls_key_pem}};
+  for (const auto& [path, pem] : files) {
+    if (path->empty()) continue;
+    if (!ReadFileBytes(*path, pem)) {
+      *error = "cannot read " + *path;
+      return false;
+    }
+    options->use_tls = true;
+  }
+  return true;
 }
 
 bool ReadFileBytes(const std::string& path, std::string* bytes) {

@@ -29,7 +29,23 @@ struct ClientOptions {
   int max_message_bytes = 64 * 1024 * 1024;
   // Sent as "authorization: Bearer <token>" when not empty. Default: empty.
   std::string bearer_token;
+  // TLS: PEM contents (not paths) of the CA that signed the server's certificate. Empty with
+  // use_tls: the system's roots. Default: empty.
+  std::string tls_ca_pem;
+  // Mutual TLS: PEM certificate chain and private key of this client. Default: empty.
+  std::string tls_cert_pem, tls_key_pem;
+  // Override of the name checked against the server's certificate. Default: empty (the
+  // host of `server`).
+  std::string tls_server_name;
+  // TLS on; implied by tls_ca_pem or tls_cert_pem being set. Default: false (plaintext).
+  bool use_tls = false;
 };
+
+// Reads the PEM files of --tls-ca/--tls-cert/--tls-key into `options` (empty paths are
+// skipped) and turns TLS on when any is given. False with `error` set when one cannot be
+// read or only one of cert/key is given.
+bool LoadTlsFiles(const std::string& ca_path, const std::string& cert_path, const std::string& key_path,
+                  ClientOptions* options, std::string* error);
 
 // "RESOURCE_EXHAUSTED" etc. for a gRPC status code.
 const char* StatusCodeName(grpc::StatusCode code);
@@ -47,6 +63,8 @@ class DepthClient {
                           pb::StressReport* report) const;
   grpc::Status GetModelMetadata(pb::GetModelMetadataResponse* response) const;
   grpc::Status ReloadModel(const std::string& checkpoint, pb::ReloadModelResponse* response) const;
+  // The latest live-probe result (UNAVAILABLE before one has finished).
+  grpc::Status GetProbeResults(pb::GetProbeResultsResponse* response) const;
   // grpc.health.v1 Check of `service` ("" = live, "scatdepth.v1.DepthService" = ready).
   grpc::Status HealthCheck(const std::string& service,
                            grpc::health::v1::HealthCheckResponse::ServingStatus* status) const;

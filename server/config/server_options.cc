@@ -42,7 +42,8 @@ Status ApplyNode(const YAML::Node& root, ServerOptions* o) {
         {"fast_path", Set(&o->estimator.fast_path)},
         {"warmup_runs", Set(&o->warmup_runs)},
         {"input_width", Set(&o->estimator.input_width)},
-        {"input_height", Set(&o->estimator.input_height)}}},
+        {"input_height", Set(&o->estimator.input_height)},
+        {"watch_interval_seconds", Set(&o->watch_interval_seconds)}}},
       {"server",
        {{"host", Set(&o->host)},
         {"port", Set(&o->port)},
@@ -54,14 +55,27 @@ Status ApplyNode(const YAML::Node& root, ServerOptions* o) {
         {"drain_delay_seconds", Set(&o->drain_delay_seconds)},
         {"torch_threads", Set(&o->torch_threads)},
         {"auth_token_file", Set(&o->auth_token_file)},
-        {"auth_scope", Set(&o->auth_scope)}}},
+        {"auth_scope", Set(&o->auth_scope)},
+        {"tls_cert_file", Set(&o->tls_cert_file)},
+        {"tls_key_file", Set(&o->tls_key_file)},
+        {"tls_client_ca_file", Set(&o->tls_client_ca_file)},
+        {"tls_require_client_cert", Set(&o->tls_require_client_cert)}}},
       {"batching",
        {{"max_batch_size", Set(&o->batching.max_batch_size)},
         {"max_queue_delay_us", Set(&o->batching.max_queue_delay_us)},
         {"max_queue_size", Set(&o->batching.max_queue_size)},
         {"max_background_queue_size", Set(&o->batching.max_background_queue_size)},
-        {"inference_threads", Set(&o->batching.inference_threads)}}},
+        {"inference_threads", Set(&o->batching.inference_threads)},
+        {"probe_idle_us", Set(&o->batching.probe_idle_us)}}},
       {"metrics", {{"host", Set(&o->metrics_host)}, {"port", Set(&o->metrics_port)}}},
+      {"probe",
+       {{"interval_seconds", Set(&o->probe.interval_seconds)},
+        {"canary_dir", Set(&o->probe.canary_dir)},
+        {"max_canary_frames", Set(&o->probe.max_canary_frames)},
+        {"corruptions", Set(&o->probe.corruptions)},
+        {"severities", Set(&o->probe.severities)},
+        {"min_mrr", Set(&o->probe.min_mrr)},
+        {"seed", Set(&o->probe.seed)}}},
   };
   for (const auto& kv : root) {
     const std::string name = kv.first.as<std::string>();
@@ -89,6 +103,15 @@ Status ServerOptions::Validate() const {
   if (torch_threads < 0) return InvalidArgumentError("torch_threads must not be negative");
   if (auth_scope != "all" && auth_scope != "admin")
     return InvalidArgumentError("auth_scope must be 'all' or 'admin', got '" + auth_scope + "'");
+  if (watch_interval_seconds < 0) return InvalidArgumentError("watch_interval_seconds must not be negative");
+  if (tls_cert_file.empty() != tls_key_file.empty())
+    return InvalidArgumentError("tls_cert_file and tls_key_file go together (both or neither)");
+  if (!tls_client_ca_file.empty() && tls_cert_file.empty())
+    return InvalidArgumentError("tls_client_ca_file needs TLS (tls_cert_file and tls_key_file)");
+  if (tls_require_client_cert && tls_client_ca_file.empty())
+    return InvalidArgumentError("tls_require_client_cert needs tls_client_ca_file");
+  if (batching.probe_idle_us < 0) return InvalidArgumentError("probe_idle_us must not be negative");
+  RETURN_IF_ERROR(probe.Validate());
   return Status::Ok();
 }
 

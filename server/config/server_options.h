@@ -4,14 +4,18 @@
 // (every key optional; an unknown key is an error, so a typo never goes unnoticed):
 //
 //   model:    { path: M.ckpt, dir: models/, device: cpu, fast_path: true, warmup_runs: 2,
-//               input_width: 0, input_height: 0 }
+//               input_width: 0, input_height: 0, watch_interval_seconds: 0 }
 //   server:   { host: 0.0.0.0, port: 50051, max_message_bytes: 67108864,
 //               max_pixels: 16777216, max_concurrent_streams: 100, stream_window: 4,
 //               drain_grace_seconds: 30, drain_delay_seconds: 0, torch_threads: 0,
-//               auth_token_file: "", auth_scope: all }
+//               auth_token_file: "", auth_scope: all, tls_cert_file: "", tls_key_file: "",
+//               tls_client_ca_file: "", tls_require_client_cert: false }
 //   batching: { max_batch_size: 8, max_queue_delay_us: 0, max_queue_size: 64,
-//               max_background_queue_size: 256, inference_threads: 1 }
+//               max_background_queue_size: 256, inference_threads: 1, probe_idle_us: 100000 }
 //   metrics:  { host: 0.0.0.0, port: 9090 }
+//   probe:    { interval_seconds: 0, canary_dir: "", max_canary_frames: 4,
+//               corruptions: [fog, motion_blur, gaussian_noise, jpeg_compression],
+//               severities: [1, 3, 5], min_mrr: 0, seed: 42 }
 #pragma once
 
 #include <cstdint>
@@ -20,6 +24,7 @@
 #include "core/estimator/depth_estimator.h"
 #include "core/util/status.h"
 #include "server/engine/batcher.h"
+#include "server/probe/live_probe.h"
 
 namespace scat::serve {
 
@@ -33,6 +38,9 @@ struct ServerOptions {
   int warmup_runs = 2;
   // Device, fast path and network size. Default: cpu, fast path on, the checkpoint's size.
   DepthEstimatorOptions estimator;
+  // Poll the served checkpoint file (mtime, size, inode) this often and reload it, validated
+  // like ReloadModel, when it changed; 0 = no watching. Seconds. Default: 0 (off).
+  double watch_interval_seconds = 0;
 
   // --- server
   // Address the gRPC server binds. Default: "0.0.0.0".
@@ -63,9 +71,21 @@ struct ServerOptions {
   // Which RPCs need the token: "all" (every DepthService RPC) or "admin" (ReloadModel only).
   // grpc.health.v1 never does (load balancers probe it). Default: "all".
   std::string auth_scope = "all";
+  // TLS: PEM certificate chain and private key of the server. Both empty: plaintext gRPC.
+  // Default: empty.
+  std::string tls_cert_file, tls_key_file;
+  // PEM CA bundle that client certificates are verified against (mutual TLS). Empty: client
+  // certificates are not asked for. Default: empty.
+  std::string tls_client_ca_file;
+  // With a client CA: refuse clients without a valid certificate (else a certificate is
+  // verified when presented but not required). Default: false.
+  bool tls_require_client_cert = false;
 
   // --- batching
   BatcherOptions batching;
+
+  // --- live robustness probe
+  ProbeOptions probe;
 
   // --- metrics
   // Address of the Prometheus endpoint. Default: "0.0.0.0".

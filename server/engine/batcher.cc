@@ -36,21 +36,41 @@ Batcher::Batcher(BatcherOptions options, MetricsReporter* metrics) : options_(op
 
 Batcher::~Batcher() { Stop(); }
 
+const char* PriorityName(Priority p) {
+  switch (p) {
+    case Priority::kLive:
+      return "live";
+    case Priority::kBackground:
+      return "background";
+    case Priority::kProbe:
+      return "probe";
+  }
+  return "live";
+}
+
 Status Batcher::Submit(std::shared_ptr<BatchJob> job) {
   if (!job || !job->model || !job->input.defined()) return InvalidArgumentError("batch job without model or input");
   std::lock_guard<std::mutex> lock(mu_);
   if (stopped_) return UnavailableError("server is shutting down; not accepting frames");
   const bool live = job->priority == Priority::kLive;
-  auto& q = live ? live_ : background_;
+  auto& q = live ? live_ : job->priority == Priority::kBackground ? background_ : probe_;
   const int cap = live ? options_.max_queue_size : options_.max_background_queue_size;
   if (static_cast<int>(q.size()) >= cap)
     return ResourceExhaustedError("request queue is full (" + std::to_string(cap) + " " +
-                                  (live ? "live" : "background") +
+                                  PriorityName(job->priority) +
                                   " frames waiting); retry with backoff or add capacity");
   job->enqueued = BatchJob::Clock::now();
+  if (live) {
+    if (last_arrival_ != BatchJob::Clock::time_point{}) {
+      const double gap = std::min(10.0, SecondsBetween(last_arrival_, job->enqueued));
+      gap_ewma_ = gap_ewma_ == 0 ? gap : 0.8 * gap_ewma_ + 0.2 * gap;
+    }
+    last_arrival_ = job->enqueued;
+  }
   q.push_back(std::move(job));
   PublishDepths();
-  cv_.notify_one();
+  // Threads wait on different conditions (a probe-gating wait ignores probe jobs): wake all.
+  cv_.notify_all();
   return Status::Ok();
 }
 
@@ -62,8 +82,10 @@ void Batcher::Stop() {
     stopped_ = true;
     left.insert(left.end(), live_.begin(), live_.end());
     left.insert(left.end(), background_.begin(), background_.end());
+    left.insert(left.end(), probe_.begin(), probe_.end());
     live_.clear();
     background_.clear();
+    probe_.clear();
     PublishDepths();
   }
   cv_.notify_all();
@@ -75,32 +97,72 @@ void Batcher::Stop() {
 
 int Batcher::queue_depth(Priority p) const {
   std::lock_guard<std::mutex> lock(mu_);
-  return static_cast<int>(p == Priority::kLive ? live_.size() : background_.size());
+  return static_cast<int>(p == Priority::kLive ? live_.size() : p == Priority::kBackground ? background_.size()
+                                                                                          : probe_.size());
 }
 
 void Batcher::PublishDepths() {
   if (!metrics_) return;
   metrics_->SetQueueDepth("live", static_cast<int>(live_.size()));
   metrics_->SetQueueDepth("background", static_cast<int>(background_.size()));
+  metrics_->SetQueueDepth("probe", static_cast<int>(probe_.size()));
+}
+
+bool Batcher::ProbeMayRun(BatchJob::Clock::time_point* retry_at) const {
+  using Clock = BatchJob::Clock;
+  const auto now = Clock::now();
+  const auto since = [](double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
+  if (live_running_ > 0) {  // looked at again when that batch finishes
+    *retry_at = now + std::chrono::microseconds(options_.probe_idle_us);
+    return false;
+  }
+  const double quiet_seconds = std::max(1e-6 * options_.probe_idle_us, 2 * gap_ewma_);
+  const auto quiet_from = std::max(last_arrival_, last_finish_) + since(quiet_seconds);
+  if (now >= quiet_from) return true;
+  if (gap_ewma_ > 0 && single_forward_ewma_ > 0 &&
+      now + since(1.25 * single_forward_ewma_) <= last_arrival_ + since(gap_ewma_))
+    return true;  // fits before the next live frame is due
+  *retry_at = quiet_from;
+  return false;
 }
 
 void Batcher::Loop() {
   std::unique_lock<std::mutex> lock(mu_);
   while (true) {
-    cv_.wait(lock, [this] { return stopped_ || !live_.empty() || !background_.empty(); });
+    cv_.wait(lock, [this] { return stopped_ || !live_.empty() || !background_.empty() || !probe_.empty(); });
     if (stopped_) return;
+    if (live_.empty() && background_.empty()) {
+      // Only probe frames wait: they start once live traffic has been quiet long enough.
+      BatchJob::Clock::time_point retry_at;
+      if (!ProbeMayRun(&retry_at)) {
+        cv_.wait_until(lock, retry_at, [this] { return stopped_ || !live_.empty() || !background_.empty(); });
+        continue;
+      }
+    }
     auto batch = TakeBatch(lock);
     if (batch.empty()) continue;
+    const bool live = batch.front()->priority == Priority::kLive;
+    const bool single = batch.size() == 1;
+    if (live) ++live_running_;
     lock.unlock();
-    Run(std::move(batch));
+    const double seconds = Run(std::move(batch));
     lock.lock();
+    if (single) single_forward_ewma_ = single_forward_ewma_ == 0 ? seconds : 0.8 * single_forward_ewma_ + 0.2 * seconds;
+    if (live) {
+      --live_running_;
+      last_finish_ = BatchJob::Clock::now();
+      cv_.notify_all();  // a thread waiting to run a probe frame looks again
+    }
   }
 }
 
 std::vector<std::shared_ptr<BatchJob>> Batcher::TakeBatch(std::unique_lock<std::mutex>& lock) {
   using Clock = BatchJob::Clock;
-  const size_t max = static_cast<size_t>(options_.max_batch_size);
-  if (options_.max_queue_delay_us > 0) {
+  const bool probe_only = live_.empty() && background_.empty();
+  // Probe frames run one per forward pass, so that a live frame arriving meanwhile waits
+  // for one frame's pass at most.
+  const size_t max = probe_only ? 1 : static_cast<size_t>(options_.max_batch_size);
+  if (options_.max_queue_delay_us > 0 && !probe_only) {
     // Wait for the batch to fill, at most until the oldest frame has waited the delay.
     const auto& oldest = !live_.empty() ? live_.front() : background_.front();
     const auto until = oldest->enqueued + std::chrono::microseconds(options_.max_queue_delay_us);
@@ -110,7 +172,10 @@ std::vector<std::shared_ptr<BatchJob>> Batcher::TakeBatch(std::unique_lock<std::
   std::vector<std::shared_ptr<BatchJob>> batch, dropped;
   std::shared_ptr<const LoadedModel> model;
   const auto now = Clock::now();
-  for (auto* q : {&live_, &background_}) {
+  std::vector<std::deque<std::shared_ptr<BatchJob>>*> queues;
+  if (probe_only) queues = {&probe_};
+  else queues = {&live_, &background_};
+  for (auto* q : queues) {
     while (!q->empty() && batch.size() < max) {
       auto& job = q->front();
       // One forward pass runs one network: a job for another model (a reload happened) waits
@@ -146,7 +211,7 @@ std::vector<std::shared_ptr<BatchJob>> Batcher::TakeBatch(std::unique_lock<std::
   return batch;
 }
 
-void Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch) {
+double Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch) {
   using Clock = BatchJob::Clock;
   const auto start = Clock::now();
   std::vector<torch::Tensor> inputs;
@@ -162,7 +227,9 @@ void Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch) {
   const double inference_seconds = SecondsBetween(start, Clock::now());
   const int n = static_cast<int>(batch.size());
   if (metrics_) metrics_->BatchRan(n, inference_seconds);
-  if (!disp.ok()) spdlog::error("forward pass over {} frame(s) failed: {}", n, disp.status().ToString());
+  if (!disp.ok())
+    spdlog::error("event=forward_failed frames={} code={} message=\"{}\"", n, StatusCodeName(disp.status().code()),
+                  disp.status().message());
   for (int i = 0; i < n; ++i) {
     auto& j = batch[i];
     const double queue_seconds = SecondsBetween(j->enqueued, start);
@@ -178,6 +245,7 @@ void Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch) {
     out.batch_size = n;
     j->result.set_value(std::move(out));
   }
+  return inference_seconds;
 }
 
 }  // namespace scat::serve

@@ -4,8 +4,17 @@
 // Submit() a BatchJob; inference threads take up to max_batch_size jobs of the same model,
 // waiting at most max_queue_delay_us after the oldest one arrived for the batch to fill, run
 // one DepthModel::Predict over the concatenated inputs, and fulfil each job's promise with
-// its own disparity. Live jobs go first; background jobs (stress tests, probes) fill what
-// is left of a batch and run only when no live job waits.
+// its own disparity. Three priorities:
+//  - live jobs (Estimate, EstimateStream) go first;
+//  - background jobs (StressTest) fill what is left of a batch and run only when no live
+//    job waits;
+//  - probe jobs (the live robustness probe) run last and alone: one frame per forward pass,
+//    only when no live or background job waits, no live batch runs, and either live traffic
+//    is quiet (no live frame arrived or finished for max(probe_idle_us, 2 x the mean gap
+//    between live arrivals)) or the pass fits in the gap before the next live frame is due
+//    (now + 1.25 x the mean one-frame forward time <= last arrival + the mean gap, for
+//    regular traffic such as a camera). A live frame that arrives during a probe forward
+//    pass anyway waits for at most that one pass.
 //
 // Admission and expiry:
 //  - a full queue rejects at once: RESOURCE_EXHAUSTED (Submit's return value);
@@ -45,13 +54,21 @@ struct BatcherOptions {
   int64_t max_queue_delay_us = 0;
   // Most live frames waiting; one more is refused with RESOURCE_EXHAUSTED. Default: 64.
   int max_queue_size = 64;
-  // Most background (stress test, probe) frames waiting. Default: 256.
+  // Most background (stress test) frames waiting; also the cap of probe frames waiting.
+  // Default: 256.
   int max_background_queue_size = 256;
+  // Shortest quiet time of live traffic (no live frame arriving or finishing) before a
+  // probe frame may start, µs (twice the mean gap between live arrivals when that is longer).
+  // Default: 100000 (100 ms).
+  int64_t probe_idle_us = 100000;
   // Threads running forward passes (each runs one batch at a time). Default: 1.
   int inference_threads = 1;
 };
 
-enum class Priority { kLive, kBackground };
+enum class Priority { kLive, kBackground, kProbe };
+
+// "live", "background", "probe" (the label of scat_queue_depth).
+const char* PriorityName(Priority p);
 
 struct BatchOutput {
   torch::Tensor disparity;  // (1, H, W) sigmoid disparity at the network size, CPU
@@ -91,18 +108,28 @@ class Batcher {
  private:
   Batcher(BatcherOptions options, MetricsReporter* metrics);
   void Loop();
+  // Whether a probe job may start now (REQUIRES: mu_ held); else when to look again.
+  bool ProbeMayRun(BatchJob::Clock::time_point* retry_at) const;
   // Takes the next batch (REQUIRES: mu_ held, a queue non-empty). Expired and cancelled
   // jobs are completed and left out.
   std::vector<std::shared_ptr<BatchJob>> TakeBatch(std::unique_lock<std::mutex>& lock);
-  void Run(std::vector<std::shared_ptr<BatchJob>> batch);
+  // Runs one batch; returns its forward time in seconds.
+  double Run(std::vector<std::shared_ptr<BatchJob>> batch);
   void PublishDepths();  // REQUIRES: mu_ held
 
   const BatcherOptions options_;
   MetricsReporter* const metrics_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<std::shared_ptr<BatchJob>> live_, background_;  // guarded by mu_
-  bool stopped_ = false;                                      // guarded by mu_
+  std::deque<std::shared_ptr<BatchJob>> live_, background_, probe_;  // guarded by mu_
+  bool stopped_ = false;                                              // guarded by mu_
+  // Probe gating (all guarded by mu_): when a live frame last arrived and a live batch last
+  // finished, live batches running now, the mean gap between live arrivals (seconds, an
+  // exponential average; gaps capped at 10 s) and the mean forward time of one-frame batches.
+  BatchJob::Clock::time_point last_arrival_{}, last_finish_{};
+  int live_running_ = 0;
+  double gap_ewma_ = 0;
+  double single_forward_ewma_ = 0;
   std::vector<std::thread> threads_;
 };
 

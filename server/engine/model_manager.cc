@@ -75,7 +75,7 @@ StatusOr<ReloadResult> ModelManager::Load(const std::string& path) {
     current_ = loaded;
   }
   if (metrics_) metrics_->ModelServing(loaded->identity, loaded->load_seconds);
-  spdlog::info("model {} version {} ({}) serving, loaded in {:.3f} s", r.current.model_id, r.current.version,
+  spdlog::info("event=model_serving model={} version={} training_mode={} load_s={:.3f}", r.current.model_id, r.current.version,
                r.current.training_mode, r.load_seconds);
   return r;
 }
@@ -99,7 +99,9 @@ StatusOr<ReloadResult> ModelManager::Reload(const std::string& checkpoint) {
       PermissionDeniedError("checkpoint " + target.string() + " is outside the model directory " + dir);
   if (!ec_dir && !ec_target && !rel.empty() && *rel.begin() != "..") r = Load(canon.string());
   if (metrics_) metrics_->ReloadDone(r.ok());
-  if (!r.ok()) spdlog::warn("reload refused, {} keeps serving: {}", current->identity.model_id, r.status().ToString());
+  if (!r.ok())
+    spdlog::warn("event=reload_refused serving={} code={} message=\"{}\"", current->identity.model_id,
+                 StatusCodeName(r.status().code()), r.status().message());
   return r;
 }
 

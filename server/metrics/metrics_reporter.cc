@@ -69,9 +69,47 @@ MetricsReporter::MetricsReporter()
                  .Name("scat_server_ready")
                  .Help("1 when the server is ready to serve (model loaded and warmed up, not draining)")
                  .Register(*registry_)
-                 .Add({})) {
+                 .Add({})),
+      probe_mrr_(prometheus::BuildGauge()
+                     .Name("scat_probe_mrr_ratio")
+                     .Help("Mean resilience rate of the last live probe run (fraction; mRR 84.46 = 0.8446)")
+                     .Register(*registry_)
+                     .Add({})),
+      probe_mce_(prometheus::BuildGauge()
+                     .Name("scat_probe_mce_ratio")
+                     .Help("Mean corruption error of the last live probe run against RoboDepth's MonoDepth2 (fraction)")
+                     .Register(*registry_)
+                     .Add({})),
+      probe_rr_(prometheus::BuildGauge()
+                    .Name("scat_probe_rr_ratio")
+                    .Help("Resilience rate per corruption of the last live probe run (fraction)")
+                    .Register(*registry_)),
+      probe_ce_(prometheus::BuildGauge()
+                    .Name("scat_probe_ce_ratio")
+                    .Help("Corruption error per corruption of the last live probe run (fraction)")
+                    .Register(*registry_)),
+      probe_seconds_(prometheus::BuildGauge()
+                         .Name("scat_probe_duration_seconds")
+                         .Help("Wall time of the last successful live probe run")
+                         .Register(*registry_)
+                         .Add({})),
+      probe_frames_(prometheus::BuildGauge()
+                        .Name("scat_probe_canary_frames")
+                        .Help("Canary frames scored by the last successful live probe run")
+                        .Register(*registry_)
+                        .Add({})),
+      probe_finished_(prometheus::BuildGauge()
+                          .Name("scat_probe_last_success_timestamp_seconds")
+                          .Help("Unix time the last successful live probe run finished (0 = none yet)")
+                          .Register(*registry_)
+                          .Add({})),
+      probe_runs_(prometheus::BuildCounter()
+                      .Name("scat_probe_runs_total")
+                      .Help("Live probe runs by result (OK or the failure's status code)")
+                      .Register(*registry_)) {
   queue_depth_.Add({{"priority", "live"}});
   queue_depth_.Add({{"priority", "background"}});
+  queue_depth_.Add({{"priority", "probe"}});
   reloads_.Add({{"result", "ok"}});
   reloads_.Add({{"result", "refused"}});
 }
@@ -118,6 +156,22 @@ void MetricsReporter::StressTestDone(const std::string& code) {
 }
 
 void MetricsReporter::SetReady(bool ready) { ready_.Set(ready ? 1 : 0); }
+
+void MetricsReporter::ProbeDone(const StressTestResult& result, double finished_unix_seconds, int canary_frames) {
+  const auto& s = result.summary;
+  probe_mrr_.Set(s.mrr / 100);
+  probe_mce_.Set(s.mce / 100);
+  for (const auto& c : s.corruptions) {
+    probe_rr_.Add({{"corruption", c.corruption}}).Set(c.rr);
+    probe_ce_.Add({{"corruption", c.corruption}}).Set(c.ce);
+  }
+  probe_seconds_.Set(result.seconds);
+  probe_frames_.Set(canary_frames);
+  probe_finished_.Set(finished_unix_seconds);
+  probe_runs_.Add({{"result", "OK"}}).Increment();
+}
+
+void MetricsReporter::ProbeFailed(const std::string& code) { probe_runs_.Add({{"result", code}}).Increment(); }
 
 std::string MetricsReporter::Text() const {
   prometheus::TextSerializer serializer;

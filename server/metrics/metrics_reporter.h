@@ -21,6 +21,7 @@
 
 #include "core/util/status.h"
 #include "server/engine/loaded_model.h"
+#include "server/stress/stress_test.h"
 
 namespace scat::serve {
 
@@ -47,6 +48,12 @@ class MetricsReporter {
   void StressTestDone(const std::string& code);
   // 1 when ready (loaded, warmed up, not draining).
   void SetReady(bool ready);
+  // A finished live probe run: scat_probe_mrr_ratio, scat_probe_mce_ratio,
+  // scat_probe_rr_ratio{corruption}, scat_probe_ce_ratio{corruption} (fractions: mRR 84.46
+  // is 0.8446), its duration, frames and finish time; scat_probe_runs_total{result="OK"}.
+  void ProbeDone(const StressTestResult& result, double finished_unix_seconds, int canary_frames);
+  // A failed probe run: scat_probe_runs_total{result=code}; the gauges keep the last success.
+  void ProbeFailed(const std::string& code);
 
   std::shared_ptr<prometheus::Registry> registry() const { return registry_; }
   // The Prometheus text exposition of every metric (what /metrics serves).
@@ -66,6 +73,14 @@ class MetricsReporter {
   prometheus::Family<prometheus::Counter>& reloads_;
   prometheus::Family<prometheus::Counter>& stress_tests_;
   prometheus::Gauge& ready_;
+  prometheus::Gauge& probe_mrr_;
+  prometheus::Gauge& probe_mce_;
+  prometheus::Family<prometheus::Gauge>& probe_rr_;
+  prometheus::Family<prometheus::Gauge>& probe_ce_;
+  prometheus::Gauge& probe_seconds_;
+  prometheus::Gauge& probe_frames_;
+  prometheus::Gauge& probe_finished_;
+  prometheus::Family<prometheus::Counter>& probe_runs_;
   std::mutex mu_;
   std::map<std::string, prometheus::Histogram*> request_seconds_by_method_;  // guarded by mu_
   prometheus::Gauge* model_info_current_ = nullptr;  // guarded by mu_

@@ -67,8 +67,11 @@ grpc::Status DepthServiceImpl::Handle(grpc::ServerContext* ctx, const char* meth
   const double seconds = Since(t0);
   const char* code = GrpcCodeName(gs.error_code());
   metrics_->RequestDone(method, code, seconds);
-  if (gs.ok()) spdlog::debug("{} OK {:.2f} ms", method, 1000 * seconds);
-  else spdlog::debug("{} {} {:.2f} ms: {}", method, code, 1000 * seconds, gs.error_message());
+  // One line per request (debug level), key=value.
+  if (gs.ok()) spdlog::debug("event=rpc method={} code=OK ms={:.2f} peer={}", method, 1000 * seconds, ctx->peer());
+  else
+    spdlog::debug("event=rpc method={} code={} ms={:.2f} peer={} message=\"{}\"", method, code, 1000 * seconds,
+                  ctx->peer(), gs.error_message());
   return gs;
 }
 
@@ -217,8 +220,8 @@ grpc::Status DepthServiceImpl::StressTest(grpc::ServerContext* ctx, const pb::St
     pb::StressTestResponse final_msg;
     ToProto(r, final_msg.mutable_report());
     writer->Write(final_msg);
-    spdlog::info("stress test: {} cases in {:.2f} s, mRR {:.2f} ({})", r.cases.size(), r.seconds, r.summary.mrr,
-                 r.against_ground_truth ? "vs ground truth" : "vs clean prediction");
+    spdlog::info("event=stress_test cases={} seconds={:.2f} mrr={:.2f} mce={:.2f} reference={}", r.cases.size(),
+                 r.seconds, r.summary.mrr, r.summary.mce, r.against_ground_truth ? "ground_truth" : "clean_prediction");
     return Status::Ok();
   });
   metrics_->StressTestDone(GrpcCodeName(gs.error_code()));
@@ -289,8 +292,14 @@ grpc::Status DepthServiceImpl::ReloadModel(grpc::ServerContext* ctx, const pb::R
 
 grpc::Status DepthServiceImpl::GetProbeResults(grpc::ServerContext* ctx, const pb::GetProbeResultsRequest*,
                                                pb::GetProbeResultsResponse* resp) {
-  return Handle(ctx, "GetProbeResults", Access::kUser, [&] {
-    resp->set_available(false);  // live probes are not part of this server yet
+  return Handle(ctx, "GetProbeResults", Access::kUser, [&]() -> Status {
+    if (!probe_) return UnavailableError("the live robustness probe is off (probe.interval_seconds = 0)");
+    ASSIGN_OR_RETURN(ProbeResult r, probe_->Latest());
+    resp->set_available(true);
+    ToProto(r.result, resp->mutable_report());
+    resp->set_finished_at(r.finished_at);
+    resp->set_canary_frames(r.canary_frames);
+    resp->set_run(r.run);
     return Status::Ok();
   });
 }

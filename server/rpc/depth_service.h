@@ -17,15 +17,22 @@
 #include "server/engine/depth_engine.h"
 #include "server/engine/model_manager.h"
 #include "server/metrics/metrics_reporter.h"
+#include "server/probe/live_probe.h"
 
 namespace scat::serve {
 
 class DepthServiceImpl final : public ::scatdepth::v1::DepthService::Service {
  public:
-  // `auth_token` empty: no authentication.
+  // `auth_token` empty: no authentication. `probe` may be null (GetProbeResults then
+  // answers UNAVAILABLE).
   DepthServiceImpl(const ServerOptions& options, std::string auth_token, DepthEngine* engine, ModelManager* models,
-                   MetricsReporter* metrics)
-      : options_(options), auth_token_(std::move(auth_token)), engine_(engine), models_(models), metrics_(metrics) {}
+                   MetricsReporter* metrics, const LiveProbe* probe = nullptr)
+      : options_(options),
+        auth_token_(std::move(auth_token)),
+        engine_(engine),
+        models_(models),
+        metrics_(metrics),
+        probe_(probe) {}
 
   // Readiness: frames are refused with UNAVAILABLE until ready and once draining.
   void SetReady(bool ready) { ready_ = ready; }
@@ -68,6 +75,7 @@ class DepthServiceImpl final : public ::scatdepth::v1::DepthService::Service {
   DepthEngine* engine_;
   ModelManager* models_;
   MetricsReporter* metrics_;
+  const LiveProbe* probe_;
   std::atomic<bool> ready_{false};
   std::atomic<bool> draining_{false};
 };

@@ -17,7 +17,7 @@ FrameRequest BackgroundFrame(const cv::Mat& rgb, const StressTestSpec& spec) {
   FrameRequest r;
   r.image = rgb;
   r.order = PixelOrder::kRgb;
-  r.priority = Priority::kBackground;
+  r.priority = spec.priority;
   r.deadline = spec.deadline;
   r.is_cancelled = spec.is_cancelled;
   return r;
@@ -52,6 +52,24 @@ Status ResolveStressSpec(StressTestSpec* spec) {
   return Status::Ok();
 }
 
+StatusOr<metrics::RobustnessSummary> SummarizeCases(const metrics::SeverityScore& clean_score,
+                                                    const std::vector<std::string>& corruptions,
+                                                    const std::vector<StressCaseResult>& cases,
+                                                    bool against_ground_truth) {
+  std::vector<metrics::CorruptionScores> scores;
+  for (const auto& name : corruptions) {
+    metrics::CorruptionScores cs;
+    cs.corruption = name;
+    for (const auto& cr : cases) {
+      if (cr.corruption != name) continue;
+      const metrics::DepthErrors& e = against_ground_truth ? *cr.vs_ground_truth : cr.vs_clean;
+      cs.severities.push_back({e.abs_rel, e.a1});
+    }
+    scores.push_back(std::move(cs));
+  }
+  return metrics::ComputeRobustness(clean_score, scores);
+}
+
 StatusOr<StressTestResult> RunStressTest(const DepthEngine& engine, const StressTestSpec& spec,
                                          const StressProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
@@ -67,11 +85,10 @@ StatusOr<StressTestResult> RunStressTest(const DepthEngine& engine, const Stress
   vs_clean_opts.median_scaling = true;
   const metrics::EigenEvalOptions vs_gt_opts;
 
-  metrics::SeverityScore clean_score{0.0, 1.0};
   if (result.against_ground_truth) {
     ASSIGN_OR_RETURN(metrics::DepthErrors e,
                      metrics::EvaluateDisparity(spec.ground_truth, InverseDepth(clean.depth.depth), vs_gt_opts));
-    clean_score = {e.abs_rel, e.a1};
+    result.clean_score = {e.abs_rel, e.a1};
   }
 
   std::vector<Case> cases;
@@ -108,18 +125,8 @@ StatusOr<StressTestResult> RunStressTest(const DepthEngine& engine, const Stress
     if (progress) progress(static_cast<int>(result.cases.size()), total, cr);
   }
 
-  std::vector<metrics::CorruptionScores> scores;
-  for (const auto& name : spec.corruptions) {
-    metrics::CorruptionScores cs;
-    cs.corruption = name;
-    for (const auto& cr : result.cases) {
-      if (cr.corruption != name) continue;
-      const metrics::DepthErrors& e = result.against_ground_truth ? *cr.vs_ground_truth : cr.vs_clean;
-      cs.severities.push_back({e.abs_rel, e.a1});
-    }
-    scores.push_back(std::move(cs));
-  }
-  ASSIGN_OR_RETURN(result.summary, metrics::ComputeRobustness(clean_score, scores));
+  ASSIGN_OR_RETURN(result.summary,
+                   SummarizeCases(result.clean_score, spec.corruptions, result.cases, result.against_ground_truth));
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

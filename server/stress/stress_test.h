@@ -35,6 +35,9 @@ struct StressTestSpec {
   uint32_t seed = 42;
   BatchJob::Clock::time_point deadline = BatchJob::Clock::time_point::max();
   std::function<bool()> is_cancelled;  // may be empty
+  // Batcher priority of the frames: kBackground for the StressTest RPC, kProbe for the live
+  // probe. Default: kBackground.
+  Priority priority = Priority::kBackground;
 };
 
 struct StressCaseResult {
@@ -48,6 +51,8 @@ struct StressTestResult {
   std::vector<StressCaseResult> cases;  // corruption-major, severities ascending
   metrics::RobustnessSummary summary;
   bool against_ground_truth = false;
+  // abs_rel and a1 of the clean prediction against ground truth ({0, 1} without it).
+  metrics::SeverityScore clean_score{0.0, 1.0};
   std::shared_ptr<const LoadedModel> model;  // the model of the clean prediction
   double seconds = 0;
 };
@@ -58,6 +63,15 @@ struct StressTestResult {
 Status ResolveStressSpec(StressTestSpec* spec);
 
 using StressProgressFn = std::function<void(int done, int total, const StressCaseResult& last)>;
+
+// RoboDepth's DEE / CE / RR and mCE / mRR of scored cases: per corruption of `corruptions`
+// (in that order) the cases' errors against ground truth when `against_ground_truth`, else
+// against the clean prediction. The one computation behind the StressTest RPC and the live
+// probe. INVALID_ARGUMENT (core/metrics) when a corruption has no case.
+StatusOr<metrics::RobustnessSummary> SummarizeCases(const metrics::SeverityScore& clean_score,
+                                                    const std::vector<std::string>& corruptions,
+                                                    const std::vector<StressCaseResult>& cases,
+                                                    bool against_ground_truth);
 
 // REQUIRES: ResolveStressSpec(spec) succeeded. Errors of the engine (a case whose frame
 // expired or was cancelled fails the whole test) and of the metrics.

@@ -26,10 +26,21 @@ class RpcFailure(Exception):
 class DepthClient:
     """One channel to scat-serve. Thread-safe like the gRPC channel beneath it."""
 
-    def __init__(self, server="127.0.0.1:50051", timeout=30.0, token=""):
+    def __init__(self, server="127.0.0.1:50051", timeout=30.0, token="", tls=False, tls_ca=None,
+                 tls_cert=None, tls_key=None, tls_server_name=""):
+        """tls_ca / tls_cert / tls_key are PEM bytes (CA of the server's certificate; this
+        client's certificate and key for mutual TLS). Any of them, or tls=True, turns TLS on;
+        tls=True alone uses the system's root certificates."""
         options = [("grpc.max_receive_message_length", MAX_MESSAGE_BYTES),
                    ("grpc.max_send_message_length", MAX_MESSAGE_BYTES)]
-        self._channel = grpc.insecure_channel(server, options=options)
+        if tls or tls_ca or tls_cert:
+            if tls_server_name:
+                options.append(("grpc.ssl_target_name_override", tls_server_name))
+            creds = grpc.ssl_channel_credentials(root_certificates=tls_ca, private_key=tls_key,
+                                                 certificate_chain=tls_cert)
+            self._channel = grpc.secure_channel(server, creds, options=options)
+        else:
+            self._channel = grpc.insecure_channel(server, options=options)
         self._stub = pb_grpc.DepthServiceStub(self._channel)
         self.timeout = timeout
         # Sent as "authorization: Bearer <token>" when the server asks for one.
@@ -46,6 +57,10 @@ class DepthClient:
 
     def ready(self):
         return self._call("ServerReady", pb.ServerReadyRequest()).ready
+
+    def probe_results(self):
+        """The latest live robustness probe (GetProbeResultsResponse); UNAVAILABLE before one ran."""
+        return self._call("GetProbeResults", pb.GetProbeResultsRequest())
 
     def metadata(self):
         return self._call("GetModelMetadata", pb.GetModelMetadataRequest())

@@ -1,5 +1,6 @@
-// End to end on the real binaries: scat-serve on a free loopback port, scat-client and the
-// Python client against it, /metrics scraped and checked with promtool, SIGTERM -> exit 0.
+// End to end on the real binaries: scat-serve on a free loopback port (with the live probe
+// on a canary folder), scat-client and the Python client against it, /metrics scraped and
+// checked with promtool, SIGTERM -> exit 0; and Debian's Prometheus server scraping it.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -71,10 +72,14 @@ class ServeClientE2E : public ::testing::Test {
     frame_ = tmp_ / "frame.png";
     ASSERT_TRUE(cv::imwrite(frame_, img));
     log_ = tmp_ / "serve.log";
+    const std::string canaries = tmp_ / "canaries";
+    fs::create_directories(canaries);
+    fs::copy_file(frame_, canaries + "/c0.png");
 
     std::vector<std::string> args = {bin_ + "/scat-serve", "--model", model_, "--host", "127.0.0.1", "--port", "0",
                                      "--metrics-host", "127.0.0.1", "--metrics-port", "0", "--warmup-runs", "1",
-                                     "--drain-grace-seconds", "5"};
+                                     "--drain-grace-seconds", "5", "--probe-interval-seconds", "3600",
+                                     "--probe-canary-dir", canaries};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -85,13 +90,13 @@ class ServeClientE2E : public ::testing::Test {
     ASSERT_EQ(posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ), 0);
     posix_spawn_file_actions_destroy(&fa);
 
-    // The log names the ports it bound ("listening on 127.0.0.1:P (metrics http://127.0.0.1:M/metrics)")
-    // and says "ready:" once the model is warmed up.
-    const std::regex ports(R"(listening on 127\.0\.0\.1:(\d+) \(metrics http://127\.0\.0\.1:(\d+)/metrics\))");
+    // The log names the ports it bound ("event=listening address=127.0.0.1:P
+    // metrics=http://127.0.0.1:M/metrics ...") and says "event=ready" once the model is warm.
+    const std::regex ports(R"(event=listening address=127\.0\.0\.1:(\d+) metrics=http://127\.0\.0\.1:(\d+)/metrics)");
     for (int i = 0; i < 1200; ++i) {
       const std::string text = ReadText(log_);
       std::smatch m;
-      if (std::regex_search(text, m, ports) && text.find("ready:") != std::string::npos) {
+      if (std::regex_search(text, m, ports) && text.find("event=ready") != std::string::npos) {
         port_ = std::stoi(m[1]);
         metrics_port_ = std::stoi(m[2]);
         break;
@@ -194,6 +199,26 @@ TEST_F(ServeClientE2E, ClientsMetricsAndCleanStop) {
     ADD_FAILURE() << "no /usr/bin/python3 or no generated stubs in " << stubs;
   }
 
+  // probe: the live probe's latest result (its one run starts once the server is ready).
+  Outcome probe;
+  for (int i = 0; i < 200; ++i) {
+    probe = Shell(Client("probe"));
+    if (probe.code == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(probe.code, 0) << probe.output << ReadText(log_);
+  EXPECT_NE(probe.output.find("probe run 1 finished"), std::string::npos) << probe.output;
+  EXPECT_NE(probe.output.find("over 1 canary frame(s)"), std::string::npos) << probe.output;
+  EXPECT_NE(probe.output.find("12 cases"), std::string::npos) << probe.output;  // 4 corruptions x 3 severities
+  EXPECT_NE(probe.output.find("jpeg_compression"), std::string::npos) << probe.output;
+  if (fs::exists(stubs + "/scatdepth/v1/depth_service_pb2.py")) {
+    Outcome pprobe = Shell("PYTHONPATH=clients/python SCAT_PYTHON_STUBS=" + stubs +
+                           " /usr/bin/python3 -m scatdepth_client --server " + server_ + " probe");
+    EXPECT_EQ(pprobe.code, 0) << pprobe.output;
+    EXPECT_NE(pprobe.output.find("probe run 1 finished"), std::string::npos) << pprobe.output;
+    EXPECT_NE(pprobe.output.find("mRR"), std::string::npos) << pprobe.output;
+  }
+
   // /metrics: the real exposition, valid for promtool, counting what we sent.
   const std::string http = HttpGet(metrics_port_, "/metrics");
   ASSERT_EQ(http.rfind("HTTP/1.1 200", 0), 0u) << http.substr(0, 200);
@@ -201,6 +226,9 @@ TEST_F(ServeClientE2E, ClientsMetricsAndCleanStop) {
   EXPECT_NE(body.find("scat_requests_total{code=\"INVALID_ARGUMENT\",method=\"Estimate\"} 1"), std::string::npos);
   EXPECT_NE(body.find("scat_stress_tests_total{code=\"OK\"} 2"), std::string::npos);
   EXPECT_NE(body.find("scat_server_ready 1"), std::string::npos);
+  EXPECT_NE(body.find("scat_probe_runs_total{result=\"OK\"} 1"), std::string::npos);
+  EXPECT_NE(body.find("scat_probe_rr_ratio{corruption=\"fog\"}"), std::string::npos);
+  EXPECT_NE(body.find("# TYPE scat_probe_mrr_ratio gauge"), std::string::npos);
   if (fs::exists("/usr/bin/promtool")) {
     const std::string metrics_file = tmp_ / "metrics.txt";
     std::ofstream(metrics_file) << body;
@@ -215,7 +243,64 @@ TEST_F(ServeClientE2E, ClientsMetricsAndCleanStop) {
   pid_ = -1;
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0) << ReadText(log_);
-  EXPECT_NE(ReadText(log_).find("server stopped"), std::string::npos);
+  EXPECT_NE(ReadText(log_).find("event=stopped"), std::string::npos);
+}
+
+// A free loopback TCP port (bound and released; good enough for a test).
+int FreePort() {
+  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t len = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  ::close(fd);
+  return ntohs(addr.sin_port);
+}
+
+TEST_F(ServeClientE2E, PrometheusServerScrapesTheMetricsPort) {
+  const std::string prom = "/usr/bin/prometheus";
+  if (!fs::exists(prom)) GTEST_SKIP() << "no " << prom << " (scripts/setup.sh installs Debian's prometheus)";
+  const int web_port = FreePort();
+  const std::string config = tmp_ / "prometheus.yml";
+  std::ofstream(config) << "global:\n  scrape_interval: 1s\n  scrape_timeout: 1s\n"
+                        << "scrape_configs:\n  - job_name: scatdepth\n    static_configs:\n"
+                        << "      - targets: ['127.0.0.1:" << metrics_port_ << "']\n";
+  const std::string prom_log = tmp_ / "prometheus.log";
+  std::vector<std::string> args = {prom, "--config.file=" + config, "--storage.tsdb.path=" + (tmp_ / "tsdb"),
+                                   "--web.listen-address=127.0.0.1:" + std::to_string(web_port)};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, prom_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t prom_pid = -1;
+  ASSERT_EQ(posix_spawn(&prom_pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+
+  // The target is up once Prometheus has scraped it; then the sample is queryable.
+  std::string targets, query;
+  bool up = false, ingested = false;
+  for (int i = 0; i < 300 && !(up && ingested); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    targets = HttpGet(web_port, "/api/v1/targets");
+    up = targets.find("\"health\":\"up\"") != std::string::npos;
+    if (!up) continue;
+    query = HttpGet(web_port, "/api/v1/query?query=scat_server_ready");
+    ingested = query.find("\"__name__\":\"scat_server_ready\"") != std::string::npos;
+  }
+  ::kill(prom_pid, SIGTERM);
+  ::waitpid(prom_pid, nullptr, 0);
+  ASSERT_TRUE(up) << targets << "\n" << ReadText(prom_log);
+  ASSERT_TRUE(ingested) << query;
+  EXPECT_NE(query.find("\"job\":\"scatdepth\""), std::string::npos) << query;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(query, m, std::regex(R"re("value":\[[0-9.]+,"([0-9.]+)"\])re"))) << query;
+  EXPECT_EQ(m[1].str(), "1");  // scat_server_ready as Prometheus stored it
 }
 
 }  // namespace

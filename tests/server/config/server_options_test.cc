@@ -17,6 +17,14 @@ TEST(ServerOptions, DocumentedDefaults) {
   EXPECT_EQ(o.batching.max_queue_size, 64);
   EXPECT_EQ(o.batching.inference_threads, 1);
   EXPECT_EQ(o.drain_grace_seconds, 30);
+  EXPECT_EQ(o.batching.probe_idle_us, 100000);
+  EXPECT_EQ(o.watch_interval_seconds, 0);  // no file watching
+  EXPECT_EQ(o.probe.interval_seconds, 0);  // no live probe
+  EXPECT_EQ(o.probe.corruptions, (std::vector<std::string>{"fog", "motion_blur", "gaussian_noise", "jpeg_compression"}));
+  EXPECT_EQ(o.probe.severities, (std::vector<int>{1, 3, 5}));
+  EXPECT_EQ(o.probe.max_canary_frames, 4);
+  EXPECT_TRUE(o.tls_cert_file.empty());
+  EXPECT_FALSE(o.tls_require_client_cert);
   EXPECT_EQ(o.Validate().code(), StatusCode::kInvalidArgument);  // no model yet
   o.model_path = "m.ckpt";
   EXPECT_TRUE(o.Validate().ok());
@@ -43,6 +51,38 @@ metrics: { port: -1 }
   EXPECT_EQ(o.metrics_port, -1);
   EXPECT_EQ(o.batching.max_queue_size, 64);  // untouched
   EXPECT_TRUE(o.Validate().ok());
+}
+
+TEST(ServerOptions, ProbeWatchAndTlsFromYaml) {
+  ServerOptions o;
+  o.model_path = "m.ckpt";
+  ASSERT_TRUE(ApplyYamlText(R"(
+model: { watch_interval_seconds: 2.5 }
+server: { tls_cert_file: s.pem, tls_key_file: s.key, tls_client_ca_file: ca.pem, tls_require_client_cert: true }
+batching: { probe_idle_us: 5000 }
+probe: { interval_seconds: 60, canary_dir: canaries, corruptions: [snow, pixelate], severities: [2],
+         min_mrr: 75.5, max_canary_frames: 2, seed: 7 }
+)",
+                            &o)
+                  .ok());
+  EXPECT_DOUBLE_EQ(o.watch_interval_seconds, 2.5);
+  EXPECT_EQ(o.tls_cert_file, "s.pem");
+  EXPECT_EQ(o.tls_key_file, "s.key");
+  EXPECT_EQ(o.tls_client_ca_file, "ca.pem");
+  EXPECT_TRUE(o.tls_require_client_cert);
+  EXPECT_EQ(o.batching.probe_idle_us, 5000);
+  EXPECT_DOUBLE_EQ(o.probe.interval_seconds, 60);
+  EXPECT_EQ(o.probe.canary_dir, "canaries");
+  EXPECT_EQ(o.probe.corruptions, (std::vector<std::string>{"snow", "pixelate"}));
+  EXPECT_EQ(o.probe.severities, (std::vector<int>{2}));
+  EXPECT_DOUBLE_EQ(o.probe.min_mrr, 75.5);
+  EXPECT_EQ(o.probe.max_canary_frames, 2);
+  EXPECT_EQ(o.probe.seed, 7u);
+  EXPECT_TRUE(o.Validate().ok());
+  ASSERT_TRUE(ApplyYamlText("probe: { corruptions: [smog] }", &o).ok());
+  EXPECT_EQ(o.Validate().message().rfind("probe: unknown corruption 'smog'", 0), 0u) << o.Validate().message();
+  ASSERT_TRUE(ApplyYamlText("probe: { corruptions: [all] }\nmodel: { watch_interval_seconds: -1 }", &o).ok());
+  EXPECT_EQ(o.Validate().message(), "watch_interval_seconds must not be negative");
 }
 
 TEST(ServerOptions, UnknownKeysAndBadValuesAreErrors) {

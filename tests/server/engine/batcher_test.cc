@@ -132,6 +132,56 @@ TEST(Batcher, LiveFramesGoBeforeBackgroundFrames) {
   EXPECT_EQ(f.model->first_values(), (std::vector<float>{0, 1, 2}));  // ... but live ran first
 }
 
+TEST(Batcher, ProbeFramesRunLastAndAloneOnePerPass) {
+  BatcherOptions o;
+  o.max_batch_size = 4;
+  o.probe_idle_us = 0;
+  Fixture f(o);
+  auto running = Job(f.loaded);
+  ASSERT_TRUE(f.batcher->Submit(running).ok());
+  f.model->WaitEntered(1);
+  std::vector<std::shared_ptr<BatchJob>> jobs;
+  std::vector<std::future<StatusOr<BatchOutput>>> done;
+  auto add = [&](Priority p, float value) {
+    jobs.push_back(Job(f.loaded, p));
+    jobs.back()->input.fill_(value);
+    done.push_back(jobs.back()->result.get_future());
+    ASSERT_TRUE(f.batcher->Submit(jobs.back()).ok());
+  };
+  add(Priority::kProbe, 3);  // queued first ...
+  add(Priority::kProbe, 3);
+  add(Priority::kBackground, 2);
+  add(Priority::kLive, 1);
+  add(Priority::kLive, 1);
+  EXPECT_EQ(f.batcher->queue_depth(Priority::kProbe), 2);
+  EXPECT_EQ(testing::MetricValue(f.metrics.Text(), "scat_queue_depth{priority=\"probe\"}"), 2);
+  f.model->Release();
+  for (auto& d : done) EXPECT_TRUE(d.get().ok());
+  // ... but ran last, never batched with other frames, one per forward pass.
+  EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1, 3, 1, 1}));
+  EXPECT_EQ(f.model->first_values(), (std::vector<float>{0, 1, 3, 3}));
+}
+
+TEST(Batcher, ProbeFramesWaitUntilLiveTrafficIsQuiet) {
+  BatcherOptions o;
+  o.probe_idle_us = 3600LL * 1000 * 1000;  // live traffic is never quiet for an hour here
+  Fixture f(o);
+  auto live = Job(f.loaded);
+  auto live_done = live->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(live).ok());
+  f.model->WaitEntered(1);
+  auto probe = Job(f.loaded, Priority::kProbe);
+  auto probe_done = probe->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(probe).ok());
+  f.model->Release();
+  ASSERT_TRUE(live_done.get().ok());
+  // One live arrival gives no rhythm to fit a probe pass into, and the quiet time is an hour.
+  EXPECT_EQ(f.batcher->queue_depth(Priority::kProbe), 1);
+  EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1}));
+  f.batcher->Stop();
+  EXPECT_EQ(probe_done.get().status().code(), StatusCode::kUnavailable);
+}
+
 TEST(Batcher, StopAnswersQueuedFramesWithUnavailable) {
   auto model = std::make_shared<FakeDepthModel>();
   auto loaded = FakeLoadedModel(model);

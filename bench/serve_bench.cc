@@ -1,0 +1,386 @@
+// bench-serve: scat-serve end to end, against the in-process forward time of the same model
+// measured in the same run (docs/benchmarks.md, docs/server.md).
+//
+//   1. forward: DepthModel::Predict of one 640x192 frame in this process (before and after
+//      the load phases; their mean is the reference F).
+//   2. closed loop, concurrency 1, 4, 16 over loopback gRPC (raw BGR frames, float32 depth
+//      back): p50 / p99, throughput; ratios p50(c=1) / F - 1 (server overhead) and
+//      throughput(c=16) x F (the target is >= 0.95).
+//   3. overload: open loop at 4x the measured capacity for --overload-seconds; counts of OK
+//      and RESOURCE_EXHAUSTED, the live queue's largest depth, and this process's RSS over
+//      time (server and client share the process; the client's part is small and constant).
+//   4. live probe: latency with the probe off and on, closed loop at concurrency 1 and open
+//      loop at --paced-load x capacity (periodic frames, like a camera), p50 / p99 and the
+//      probe frames that ran in each window.
+//
+//   bench-serve [--model M.ckpt] [--seconds 20] [--overload-seconds 120] [--quick]
+//               [--torch-threads 0] [--probe-interval 2] [--paced-load 0.5]
+//
+// Without --model an untrained DepthNet-R18 at 640x192 is made (weights do not change speed).
+#include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numeric>
+#include <thread>
+#include <vector>
+
+#include "bench/bench_clock.h"
+#include "core/checkpoint/model_checkpoint.h"
+#include "core/util/threads.h"
+#include "scatdepth/v1/depth_service.grpc.pb.h"
+#include "server/depth_server.h"
+
+using namespace scat;
+using namespace scat::serve;
+using bench::Clock;
+using bench::Seconds;
+namespace fs = std::filesystem;
+namespace pb = ::scatdepth::v1;
+
+namespace {
+
+constexpr int kWidth = 640, kHeight = 192;
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(p * v.size()));
+  return v[i];
+}
+
+double RssMiB() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0;
+}
+
+double LoadAverage() {
+  std::ifstream f("/proc/loadavg");
+  double l = 0;
+  f >> l;
+  return l;
+}
+
+// One sample line's value in the exposition ("name{labels} value"), 0 when absent.
+double Metric(const std::string& text, const std::string& series) {
+  const std::string key = "\n" + series + " ";
+  const size_t pos = text.find(key);
+  return pos == std::string::npos ? 0 : std::stod(text.substr(pos + key.size()));
+}
+
+pb::EstimateRequest Frame() {
+  cv::Mat img(kHeight, kWidth, CV_8UC3);
+  cv::randu(img, 0, 255);
+  pb::EstimateRequest r;
+  auto* raw = r.mutable_image()->mutable_raw();
+  raw->set_width(kWidth);
+  raw->set_height(kHeight);
+  raw->set_format(pb::PIXEL_FORMAT_BGR8);
+  raw->set_data(std::string(reinterpret_cast<const char*>(img.data), img.total() * 3));
+  r.mutable_options()->set_output_format(pb::OUTPUT_FORMAT_FLOAT32);
+  return r;
+}
+
+struct Load {
+  std::vector<double> latency;  // seconds, successful calls
+  int ok = 0, rejected = 0, other = 0;
+  double seconds = 0;
+  double server_inference = 0;  // sum over OK calls
+  std::string first_error;
+  void Add(const grpc::Status& s, double lat, const pb::EstimateResponse& resp) {
+    if (s.ok()) {
+      ++ok;
+      latency.push_back(lat);
+      server_inference += resp.timings().inference_seconds();
+    } else if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+      ++rejected;
+    } else {
+      if (other++ == 0) first_error = s.error_message();
+    }
+  }
+  void Merge(const Load& o) {
+    latency.insert(latency.end(), o.latency.begin(), o.latency.end());
+    ok += o.ok;
+    rejected += o.rejected;
+    other += o.other;
+    server_inference += o.server_inference;
+    if (first_error.empty()) first_error = o.first_error;
+  }
+};
+
+std::unique_ptr<pb::DepthService::Stub> Stub(const DepthServer& s) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  return pb::DepthService::NewStub(
+      grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(s.port()), grpc::InsecureChannelCredentials(), args));
+}
+
+Load ClosedLoop(pb::DepthService::Stub& stub, const pb::EstimateRequest& req, int concurrency, double seconds) {
+  std::vector<Load> per(concurrency);
+  std::vector<std::thread> threads;
+  const auto start = Clock::now();
+  const auto end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  for (int i = 0; i < concurrency; ++i)
+    threads.emplace_back([&, i] {
+      while (Clock::now() < end) {
+        grpc::ClientContext ctx;
+        ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+        pb::EstimateResponse resp;
+        const auto t0 = Clock::now();
+        grpc::Status s = stub.Estimate(&ctx, req, &resp);
+        per[i].Add(s, Seconds(t0), resp);
+      }
+    });
+  for (auto& t : threads) t.join();
+  Load all;
+  for (auto& p : per) all.Merge(p);
+  all.seconds = Seconds(start);
+  return all;
+}
+
+// Open loop: one call every 1/rate s whatever the answers; `tick` runs once a second.
+Load OpenLoop(pb::DepthService::Stub& stub, const pb::EstimateRequest& req, double rate, double seconds,
+              const std::function<void()>& tick = {}) {
+  struct Call {
+    grpc::ClientContext ctx;
+    pb::EstimateResponse resp;
+    grpc::Status status;
+    Clock::time_point sent;
+    std::unique_ptr<grpc::ClientAsyncResponseReader<pb::EstimateResponse>> reader;
+  };
+  grpc::CompletionQueue cq;
+  Load load;
+  std::atomic<int> outstanding{0};
+  std::thread receiver([&] {
+    void* tag;
+    bool ok;
+    while (cq.Next(&tag, &ok)) {
+      std::unique_ptr<Call> c(static_cast<Call*>(tag));
+      load.Add(c->status, Seconds(c->sent), c->resp);
+      --outstanding;
+    }
+  });
+  const auto start = Clock::now();
+  auto next_tick = start + std::chrono::seconds(1);
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate));
+  for (int64_t k = 0;; ++k) {
+    const auto at = start + k * period;
+    if (std::chrono::duration<double>(at - start).count() >= seconds) break;
+    std::this_thread::sleep_until(at);
+    if (tick && Clock::now() >= next_tick) {
+      tick();
+      next_tick += std::chrono::seconds(1);
+    }
+    auto* c = new Call;
+    c->ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    c->sent = Clock::now();
+    c->reader = stub.AsyncEstimate(&c->ctx, req, &cq);
+    ++outstanding;
+    c->reader->Finish(&c->resp, &c->status, c);
+  }
+  while (outstanding > 0) {
+    if (tick && Clock::now() >= next_tick) {
+      tick();
+      next_tick += std::chrono::seconds(1);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  load.seconds = Seconds(start);
+  cq.Shutdown();
+  receiver.join();
+  return load;
+}
+
+double ForwardSeconds(DepthServer& s, int runs) {
+  const auto model = s.models().Current();
+  auto input = torch::rand({1, 3, model->estimator->input_height(), model->estimator->input_width()});
+  (void)model->estimator->model().Predict(input);
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = Clock::now();
+    (void)model->estimator->model().Predict(input);
+    t.push_back(Seconds(t0));
+  }
+  return Percentile(t, 0.5);
+}
+
+void PrintLoad(const char* name, const Load& l) {
+  std::printf("%-28s n=%-5d ok=%-5d rejected=%-6d other=%-3d %7.2f frames/s  p50 %8.1f ms  p99 %8.1f ms  "
+              "server inference mean %7.1f ms\n",
+              name, l.ok + l.rejected + l.other, l.ok, l.rejected, l.other, l.ok / l.seconds,
+              1000 * Percentile(l.latency, 0.5), 1000 * Percentile(l.latency, 0.99),
+              l.ok ? 1000 * l.server_inference / l.ok : 0.0);
+  if (l.other) std::printf("    first other error: %s\n", l.first_error.c_str());
+}
+
+ServerOptions Options(const std::string& model) {
+  ServerOptions o;
+  o.model_path = model;
+  o.host = "127.0.0.1";
+  o.port = 0;
+  o.metrics_port = -1;
+  o.warmup_runs = 2;
+  return o;
+}
+
+// Probe frames run so far: forward passes minus those of live frames (batches of one each
+// for the probe; live batches are counted from the batch-size histogram).
+double ProbeFrames(DepthServer& s, double live_batches) {
+  const std::string text = s.metrics().Text();
+  return Metric(text, "scat_batch_size_count") - live_batches;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench-serve: scat-serve end to end vs the in-process forward time"};
+  std::string model;
+  double seconds = 20, overload_seconds = 120, probe_interval = 2, paced_load = 0.5;
+  int torch_threads = 0;
+  bool quick = false;
+  app.add_option("--model", model, "checkpoint (default: an untrained R18 at 640x192)");
+  app.add_option("--seconds", seconds, "length of each latency phase")->capture_default_str();
+  app.add_option("--overload-seconds", overload_seconds, "length of the 4x overload")->capture_default_str();
+  app.add_flag("--quick", quick, "short phases: --seconds 8 --overload-seconds 20");
+  app.add_option("--torch-threads", torch_threads, "LibTorch threads (0 = every core)")->capture_default_str();
+  app.add_option("--probe-interval", probe_interval, "probe interval in the probe phases, s")->capture_default_str();
+  app.add_option("--paced-load", paced_load, "open-loop load of the paced probe phases, x capacity")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (quick) {
+    seconds = 8;
+    overload_seconds = 20;
+  }
+  spdlog::set_level(spdlog::level::warn);
+  const int threads = ConfigureTorchThreads(torch_threads);
+  const fs::path tmp = fs::temp_directory_path() / ("bench_serve_" + std::to_string(::getpid()));
+  fs::create_directories(tmp / "canaries");
+  if (model.empty()) {
+    model = (tmp / "r18_640x192.ckpt").string();
+    torch::manual_seed(0);
+    Architecture arch;
+    arch.width = kWidth;
+    arch.height = kHeight;
+    DepthNet net(arch);
+    CheckpointMetadata meta;
+    meta.architecture = arch;
+    meta.training_mode = "init";
+    if (Status s = SaveModel(model, meta, net, PoseNet(nullptr)); !s.ok()) {
+      std::fprintf(stderr, "%s\n", s.ToString().c_str());
+      return 1;
+    }
+  }
+  std::printf("bench-serve: %s, %d LibTorch threads, %u hardware threads, load average %.2f at start\n",
+              model.c_str(), threads, std::thread::hardware_concurrency(), LoadAverage());
+  const pb::EstimateRequest req = Frame();
+
+  auto server = DepthServer::Create(Options(model)).value();
+  if (Status s = server->LoadInitialModel(); !s.ok()) {
+    std::fprintf(stderr, "%s\n", s.ToString().c_str());
+    return 1;
+  }
+  auto stub = Stub(*server);
+  const double f_before = ForwardSeconds(*server, 5);
+  std::printf("in-process forward (median of 5): %.1f ms\n", 1000 * f_before);
+
+  Load c1 = ClosedLoop(*stub, req, 1, seconds);
+  PrintLoad("closed loop c=1", c1);
+  Load c4 = ClosedLoop(*stub, req, 4, seconds);
+  PrintLoad("closed loop c=4", c4);
+  Load c16 = ClosedLoop(*stub, req, 16, seconds);
+  PrintLoad("closed loop c=16", c16);
+  const double f_after = ForwardSeconds(*server, 5);
+  const double f = (f_before + f_after) / 2;
+  std::printf("in-process forward after: %.1f ms; reference F = %.1f ms\n", 1000 * f_after, 1000 * f);
+  std::printf("RATIO p50(c=1) / F - 1 = %+.3f (target <= 0.10)\n", Percentile(c1.latency, 0.5) / f - 1);
+  const double thr16 = c16.ok / c16.seconds;
+  std::printf("RATIO throughput(c=16) x F = %.3f (target >= 0.95)\n", thr16 * f);
+
+  // Overload at 4x capacity.
+  const double capacity = std::max(thr16, c1.ok / c1.seconds);
+  std::vector<double> rss;
+  int max_queue = 0;
+  rss.push_back(RssMiB());
+  Load over = OpenLoop(*stub, req, 4 * capacity, overload_seconds, [&] {
+    rss.push_back(RssMiB());
+    max_queue = std::max(max_queue, server->batcher().queue_depth(Priority::kLive));
+  });
+  rss.push_back(RssMiB());
+  PrintLoad("overload 4x capacity", over);
+  // The first seconds fill the queue and the allocator's pools: RSS is compared from 10% on.
+  const size_t from = std::min(rss.size() - 1, std::max<size_t>(1, rss.size() / 10));
+  const double rss_ref = rss[from];
+  const double rss_max = *std::max_element(rss.begin() + from, rss.end());
+  std::printf("overload: %.1f s at %.2f frames/s offered; rejected %.1f%%; live queue max %d (limit %d)\n",
+              over.seconds, 4 * capacity, 100.0 * over.rejected / std::max(1, over.ok + over.rejected + over.other),
+              max_queue, server->options().batching.max_queue_size);
+  std::printf("RSS MiB: before %.1f, at 10%% %.1f, max after %.1f, end %.1f; RATIO max / at-10%% = %.3f (target <= 1.10)\n",
+              rss.front(), rss_ref, rss_max, rss.back(), rss_max / rss_ref);
+  server->Shutdown();
+  server.reset();
+
+  // Live probe off vs on.
+  for (int i = 0; i < 2; ++i) {
+    cv::Mat img(kHeight, kWidth, CV_8UC3);
+    cv::randu(img, 0, 255);
+    cv::GaussianBlur(img, img, cv::Size(9, 9), 3);
+    cv::imwrite((tmp / "canaries" / ("c" + std::to_string(i) + ".png")).string(), img);
+  }
+  const double paced_rate = paced_load * capacity;
+  struct Phase {
+    Load closed, paced;
+    double probe_frames_closed = 0, probe_frames_paced = 0;
+  };
+  auto run_phase = [&](bool probe) {
+    ServerOptions o = Options(model);
+    if (probe) {
+      o.probe.interval_seconds = probe_interval;
+      o.probe.canary_dir = (tmp / "canaries").string();
+    }
+    auto s = DepthServer::Create(o).value();
+    (void)s->LoadInitialModel();
+    auto st = Stub(*s);
+    Phase ph;
+    double before = ProbeFrames(*s, 0);
+    ph.closed = ClosedLoop(*st, req, 1, seconds);
+    ph.probe_frames_closed = ProbeFrames(*s, ph.closed.ok) - before;
+    before = ProbeFrames(*s, ph.closed.ok);
+    ph.paced = OpenLoop(*st, req, paced_rate, seconds);
+    ph.probe_frames_paced = ProbeFrames(*s, ph.closed.ok + ph.paced.ok) - before;
+    s->Shutdown();
+    return ph;
+  };
+  std::printf("probe phases: interval %.1f s, 2 canary frames 640x192, 4 corruptions x 3 severities; paced %.2f "
+              "frames/s (%.2f x capacity)\n",
+              probe_interval, paced_rate, paced_load);
+  Phase off = run_phase(false);
+  Phase on = run_phase(true);
+  PrintLoad("c=1, probe off", off.closed);
+  PrintLoad("c=1, probe on", on.closed);
+  std::printf("    probe frames run during the c=1 window: off %.0f, on %.0f\n", off.probe_frames_closed,
+              on.probe_frames_closed);
+  PrintLoad("paced, probe off", off.paced);
+  PrintLoad("paced, probe on", on.paced);
+  std::printf("    probe frames run during the paced window: off %.0f, on %.0f\n", off.probe_frames_paced,
+              on.probe_frames_paced);
+  std::printf("RATIO p99 probe on / off, c=1: %.3f; paced: %.3f (target <= 1.10)\n",
+              Percentile(on.closed.latency, 0.99) / Percentile(off.closed.latency, 0.99),
+              Percentile(on.paced.latency, 0.99) / Percentile(off.paced.latency, 0.99));
+  std::printf("load average at end %.2f\n", LoadAverage());
+  fs::remove_all(tmp);
+  return 0;
+}

@@ -1,0 +1,90 @@
+#include "server/engine/model_watcher.h"
+
+#include <sys/stat.h>
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+namespace scat::serve {
+
+FileSignature SignatureOf(const std::string& path) {
+  FileSignature sig;
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) return sig;
+  sig.mtime_ns = static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+  sig.size = static_cast<int64_t>(st.st_size);
+  sig.inode = static_cast<uint64_t>(st.st_ino);
+  return sig;
+}
+
+ModelWatcher::ModelWatcher(ModelManager* models, double interval_seconds)
+    : models_(models), interval_seconds_(interval_seconds) {
+  thread_ = std::thread([this] { Loop(); });
+}
+
+ModelWatcher::~ModelWatcher() { Stop(); }
+
+void ModelWatcher::Stop() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+int ModelWatcher::attempts() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return attempts_;
+}
+
+void ModelWatcher::Loop() {
+  const auto interval = std::chrono::duration<double>(interval_seconds_);
+  std::string path;             // the file the serving model came from
+  FileSignature known;          // its signature when loaded (or when a change was last tried)
+  // A new signature seen once, waiting to settle (a flag, not std::optional: GCC 12 -O3
+  // warns about std::optional<FileSignature> here).
+  bool has_pending = false;
+  FileSignature pending;
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!cv_.wait_for(lock, interval, [&] { return stop_; })) {
+    lock.unlock();
+    auto current = models_->Current();
+    if (current) {
+      if (current->path != path) {  // first poll, or another file was loaded (admin reload)
+        path = current->path;
+        known = SignatureOf(path);
+        has_pending = false;
+      } else {
+        const FileSignature sig = SignatureOf(path);
+        if (sig == known || sig.mtime_ns < 0) {
+          has_pending = false;  // unchanged, or missing for now (being replaced): wait
+        } else if (!has_pending || pending != sig) {
+          pending = sig;  // changed: reload once it holds still for one more poll
+          has_pending = true;
+        } else {
+          has_pending = false;
+          known = sig;  // tried once per change, whatever the outcome
+          spdlog::info("event=model_file_changed path={} size={}", path, sig.size);
+          {
+            std::lock_guard<std::mutex> l(mu_);
+            ++attempts_;
+          }
+          auto r = models_->Reload("");
+          if (r.ok()) {
+            spdlog::info("event=watch_reload result=ok model={} version={} previous_version={}", r->current.model_id,
+                         r->current.version, r->previous.version);
+            path = models_->Current() ? models_->Current()->path : path;
+          } else {
+            spdlog::warn("event=watch_reload result=refused path={} code={} message=\"{}\"", path,
+                         StatusCodeName(r.status().code()), r.status().message());
+          }
+        }
+      }
+    }
+    lock.lock();
+  }
+}
+
+}  // namespace scat::serve
