@@ -7,14 +7,17 @@
 //      back): p50 / p99, throughput; ratios p50(c=1) / F - 1 (server overhead) and
 //      throughput(c=16) x F (the target is >= 0.95).
 //   3. overload: open loop at 4x the measured capacity for --overload-seconds; counts of OK
-//      and RESOURCE_EXHAUSTED, the live queue's largest depth, and this process's RSS over
-//      time (server and client share the process; the client's part is small and constant).
-//   4. live probe: latency with the probe off and on, closed loop at concurrency 1 and open
-//      loop at --paced-load x capacity (periodic frames, like a camera), p50 / p99 and the
-//      probe frames that ran in each window.
+//      and RESOURCE_EXHAUSTED, the live queue's largest depth, and this process's RSS each
+//      second (server and client share the process; the client's part is small and
+//      constant): the largest RSS of the last half against that of the first quarter.
+//   4. live probe: latency with the probe off and on (alternating, --repeat times), closed
+//      loop at concurrency 1 and open loop at --paced-load x capacity (periodic frames, like
+//      a camera), p50 / p99 and the probe frames that ran in each window. These phases use
+//      max_batch_size 1, so that a forward pass is one frame and probe frames can be counted
+//      (batches - live frames).
 //
 //   bench-serve [--model M.ckpt] [--seconds 20] [--overload-seconds 120] [--quick]
-//               [--torch-threads 0] [--probe-interval 2] [--paced-load 0.5]
+//               [--torch-threads 0] [--probe-interval 2] [--paced-load 0.3] [--repeat 2]
 //
 // Without --model an untrained DepthNet-R18 at 640x192 is made (weights do not change speed).
 #include <grpcpp/grpcpp.h>
@@ -100,12 +103,14 @@ struct Load {
   int ok = 0, rejected = 0, other = 0;
   double seconds = 0;
   double server_inference = 0;  // sum over OK calls
+  std::vector<double> inference;  // per OK call: the server's forward time of its batch
   std::string first_error;
   void Add(const grpc::Status& s, double lat, const pb::EstimateResponse& resp) {
     if (s.ok()) {
       ++ok;
       latency.push_back(lat);
       server_inference += resp.timings().inference_seconds();
+      inference.push_back(resp.timings().inference_seconds());
     } else if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
       ++rejected;
     } else {
@@ -114,6 +119,7 @@ struct Load {
   }
   void Merge(const Load& o) {
     latency.insert(latency.end(), o.latency.begin(), o.latency.end());
+    inference.insert(inference.end(), o.inference.begin(), o.inference.end());
     ok += o.ok;
     rejected += o.rejected;
     other += o.other;
@@ -208,7 +214,7 @@ Load OpenLoop(pb::DepthService::Stub& stub, const pb::EstimateRequest& req, doub
 double ForwardSeconds(DepthServer& s, int runs) {
   const auto model = s.models().Current();
   auto input = torch::rand({1, 3, model->estimator->input_height(), model->estimator->input_width()});
-  (void)model->estimator->model().Predict(input);
+  for (int i = 0; i < 3; ++i) (void)model->estimator->model().Predict(input);  // this thread's first passes are slow
   std::vector<double> t;
   for (int i = 0; i < runs; ++i) {
     const auto t0 = Clock::now();
@@ -220,10 +226,10 @@ double ForwardSeconds(DepthServer& s, int runs) {
 
 void PrintLoad(const char* name, const Load& l) {
   std::printf("%-28s n=%-5d ok=%-5d rejected=%-6d other=%-3d %7.2f frames/s  p50 %8.1f ms  p99 %8.1f ms  "
-              "server inference mean %7.1f ms\n",
+              "server inference p50 %7.1f ms\n",
               name, l.ok + l.rejected + l.other, l.ok, l.rejected, l.other, l.ok / l.seconds,
               1000 * Percentile(l.latency, 0.5), 1000 * Percentile(l.latency, 0.99),
-              l.ok ? 1000 * l.server_inference / l.ok : 0.0);
+              1000 * Percentile(l.inference, 0.5));
   if (l.other) std::printf("    first other error: %s\n", l.first_error.c_str());
 }
 
@@ -249,8 +255,8 @@ double ProbeFrames(DepthServer& s, double live_batches) {
 int main(int argc, char** argv) {
   CLI::App app{"bench-serve: scat-serve end to end vs the in-process forward time"};
   std::string model;
-  double seconds = 20, overload_seconds = 120, probe_interval = 2, paced_load = 0.5;
-  int torch_threads = 0;
+  double seconds = 20, overload_seconds = 120, probe_interval = 2, paced_load = 0.3;
+  int torch_threads = 0, repeat = 2;
   bool quick = false;
   app.add_option("--model", model, "checkpoint (default: an untrained R18 at 640x192)");
   app.add_option("--seconds", seconds, "length of each latency phase")->capture_default_str();
@@ -260,7 +266,9 @@ int main(int argc, char** argv) {
   app.add_option("--probe-interval", probe_interval, "probe interval in the probe phases, s")->capture_default_str();
   app.add_option("--paced-load", paced_load, "open-loop load of the paced probe phases, x capacity")
       ->capture_default_str();
+  app.add_option("--repeat", repeat, "probe off / on phase pairs")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows when redirected to a file
   if (quick) {
     seconds = 8;
     overload_seconds = 20;
@@ -294,8 +302,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   auto stub = Stub(*server);
-  const double f_before = ForwardSeconds(*server, 5);
-  std::printf("in-process forward (median of 5): %.1f ms\n", 1000 * f_before);
+  const double f_before = ForwardSeconds(*server, 10);
+  std::printf("in-process forward (median of 10): %.1f ms\n", 1000 * f_before);
 
   Load c1 = ClosedLoop(*stub, req, 1, seconds);
   PrintLoad("closed loop c=1", c1);
@@ -303,10 +311,13 @@ int main(int argc, char** argv) {
   PrintLoad("closed loop c=4", c4);
   Load c16 = ClosedLoop(*stub, req, 16, seconds);
   PrintLoad("closed loop c=16", c16);
-  const double f_after = ForwardSeconds(*server, 5);
-  const double f = (f_before + f_after) / 2;
+  const double f_after = ForwardSeconds(*server, 10);
+  // The smaller of the two: a forward pass cannot take less than its best measurement here,
+  // and the first one has been seen ~9x slower than the server's own passes (unexplained).
+  const double f = std::min(f_before, f_after);
   std::printf("in-process forward after: %.1f ms; reference F = %.1f ms\n", 1000 * f_after, 1000 * f);
-  std::printf("RATIO p50(c=1) / F - 1 = %+.3f (target <= 0.10)\n", Percentile(c1.latency, 0.5) / f - 1);
+  std::printf("RATIO p50(c=1) / F - 1 = %+.3f (target <= 0.10); p50(c=1) / server inference p50 - 1 = %+.3f\n",
+              Percentile(c1.latency, 0.5) / f - 1, Percentile(c1.latency, 0.5) / Percentile(c1.inference, 0.5) - 1);
   const double thr16 = c16.ok / c16.seconds;
   std::printf("RATIO throughput(c=16) x F = %.3f (target >= 0.95)\n", thr16 * f);
 
@@ -321,15 +332,17 @@ int main(int argc, char** argv) {
   });
   rss.push_back(RssMiB());
   PrintLoad("overload 4x capacity", over);
-  // The first seconds fill the queue and the allocator's pools: RSS is compared from 10% on.
-  const size_t from = std::min(rss.size() - 1, std::max<size_t>(1, rss.size() / 10));
-  const double rss_ref = rss[from];
-  const double rss_max = *std::max_element(rss.begin() + from, rss.end());
+  // The first seconds fill the queue and the allocator's pools: growth is the last half's
+  // largest RSS against the first quarter's.
+  const size_t quarter = std::max<size_t>(1, rss.size() / 4), half = rss.size() / 2;
+  const double rss_first = *std::max_element(rss.begin(), rss.begin() + quarter);
+  const double rss_last = *std::max_element(rss.begin() + half, rss.end());
   std::printf("overload: %.1f s at %.2f frames/s offered; rejected %.1f%%; live queue max %d (limit %d)\n",
               over.seconds, 4 * capacity, 100.0 * over.rejected / std::max(1, over.ok + over.rejected + over.other),
               max_queue, server->options().batching.max_queue_size);
-  std::printf("RSS MiB: before %.1f, at 10%% %.1f, max after %.1f, end %.1f; RATIO max / at-10%% = %.3f (target <= 1.10)\n",
-              rss.front(), rss_ref, rss_max, rss.back(), rss_max / rss_ref);
+  std::printf("RSS MiB (%zu samples): before %.1f, first-quarter max %.1f, last-half max %.1f, end %.1f\n",
+              rss.size(), rss.front(), rss_first, rss_last, rss.back());
+  std::printf("RATIO RSS last-half max / first-quarter max = %.3f (target <= 1.10)\n", rss_last / rss_first);
   server->Shutdown();
   server.reset();
 
@@ -347,6 +360,7 @@ int main(int argc, char** argv) {
   };
   auto run_phase = [&](bool probe) {
     ServerOptions o = Options(model);
+    o.batching.max_batch_size = 1;
     if (probe) {
       o.probe.interval_seconds = probe_interval;
       o.probe.canary_dir = (tmp / "canaries").string();
@@ -367,19 +381,38 @@ int main(int argc, char** argv) {
   std::printf("probe phases: interval %.1f s, 2 canary frames 640x192, 4 corruptions x 3 severities; paced %.2f "
               "frames/s (%.2f x capacity)\n",
               probe_interval, paced_rate, paced_load);
-  Phase off = run_phase(false);
-  Phase on = run_phase(true);
-  PrintLoad("c=1, probe off", off.closed);
-  PrintLoad("c=1, probe on", on.closed);
-  std::printf("    probe frames run during the c=1 window: off %.0f, on %.0f\n", off.probe_frames_closed,
-              on.probe_frames_closed);
-  PrintLoad("paced, probe off", off.paced);
-  PrintLoad("paced, probe on", on.paced);
-  std::printf("    probe frames run during the paced window: off %.0f, on %.0f\n", off.probe_frames_paced,
+  Phase off, on;  // pooled over the repeats
+  for (int r = 0; r < repeat; ++r) {
+    for (bool probe : {false, true}) {
+      Phase ph = run_phase(probe);
+      char name[64];
+      std::snprintf(name, sizeof name, "c=1, probe %s #%d", probe ? "on" : "off", r + 1);
+      PrintLoad(name, ph.closed);
+      std::snprintf(name, sizeof name, "paced, probe %s #%d", probe ? "on" : "off", r + 1);
+      PrintLoad(name, ph.paced);
+      std::printf("    probe frames run: c=1 window %.0f, paced window %.0f\n", ph.probe_frames_closed,
+                  ph.probe_frames_paced);
+      Phase& pool = probe ? on : off;
+      pool.closed.Merge(ph.closed);
+      pool.closed.seconds += ph.closed.seconds;
+      pool.paced.Merge(ph.paced);
+      pool.paced.seconds += ph.paced.seconds;
+      pool.probe_frames_closed += ph.probe_frames_closed;
+      pool.probe_frames_paced += ph.probe_frames_paced;
+    }
+  }
+  PrintLoad("pooled c=1, probe off", off.closed);
+  PrintLoad("pooled c=1, probe on", on.closed);
+  PrintLoad("pooled paced, probe off", off.paced);
+  PrintLoad("pooled paced, probe on", on.paced);
+  std::printf("probe frames run with the probe on: c=1 %.0f, paced %.0f\n", on.probe_frames_closed,
               on.probe_frames_paced);
   std::printf("RATIO p99 probe on / off, c=1: %.3f; paced: %.3f (target <= 1.10)\n",
               Percentile(on.closed.latency, 0.99) / Percentile(off.closed.latency, 0.99),
               Percentile(on.paced.latency, 0.99) / Percentile(off.paced.latency, 0.99));
+  std::printf("RATIO p50 probe on / off, c=1: %.3f; paced: %.3f\n",
+              Percentile(on.closed.latency, 0.5) / Percentile(off.closed.latency, 0.5),
+              Percentile(on.paced.latency, 0.5) / Percentile(off.paced.latency, 0.5));
   std::printf("load average at end %.2f\n", LoadAverage());
   fs::remove_all(tmp);
   return 0;

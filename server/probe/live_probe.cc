@@ -200,6 +200,15 @@ StatusOr<ProbeResult> LiveProbe::RunOnce() {
       std::lock_guard<std::mutex> lock(mu_);
       last_error_ = s.ToString();
     }
+    bool stopping;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stopping = stop_;
+    }
+    if (stopping) {  // the server is shutting down: the run was cut short on purpose
+      spdlog::info("event=probe_stopped reason=\"server stopping\"");
+      return s;
+    }
     if (metrics_) metrics_->ProbeFailed(StatusCodeName(s.code()));
     spdlog::warn("event=probe_failed code={} message=\"{}\"", StatusCodeName(s.code()), s.message());
     return s;
