@@ -111,7 +111,9 @@ void Batcher::PublishDepths() {
 bool Batcher::ProbeMayRun(BatchJob::Clock::time_point* retry_at) const {
   using Clock = BatchJob::Clock;
   const auto now = Clock::now();
-  const auto since = [](double s) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)); };
+  const auto since = [](double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  };
   if (live_running_ > 0) {  // looked at again when that batch finishes
     *retry_at = now + std::chrono::microseconds(options_.probe_idle_us);
     return false;

@@ -75,8 +75,8 @@ StatusOr<ReloadResult> ModelManager::Load(const std::string& path) {
     current_ = loaded;
   }
   if (metrics_) metrics_->ModelServing(loaded->identity, loaded->load_seconds);
-  spdlog::info("event=model_serving model={} version={} training_mode={} load_s={:.3f}", r.current.model_id, r.current.version,
-               r.current.training_mode, r.load_seconds);
+  spdlog::info("event=model_serving model={} version={} training_mode={} load_s={:.3f}", r.current.model_id,
+               r.current.version, r.current.training_mode, r.load_seconds);
   return r;
 }
 
