@@ -20,6 +20,9 @@
 #
 #   scripts/train-default.sh            # defaults below; everything lands in out/default/
 #   STAGE1_MIN=60 STAGE2_MIN=20 scripts/train-default.sh
+#   STAGE2_MIN=0 scripts/train-default.sh   # TinyCity only (how the shipped model was made)
+# A finished stage leaves a `done` file in its run folder and is not run again; an
+# interrupted stage 1 is resumed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -55,19 +58,24 @@ common=(--set model.width="$W" --set model.height="$H" --set train.batch_size="$
 
 # 2. Stage 1 on TinyCity (resumes when a previous attempt was interrupted).
 S1="$OUT/stage1"
-if [ -f "$S1/last.ckpt" ]; then
-  "$BIN/scat-train" --resume --output "$S1" || [ $? -eq 130 ]
+if [ -f "$S1/done" ]; then
+  echo "stage 1 already done ($S1)"
+elif [ -f "$S1/last.ckpt" ]; then
+  "$BIN/scat-train" --resume --output "$S1"  # Ctrl-C (exit 130) ends the script; rerun to resume
 else
   "$BIN/scat-train" --data "$OUT/tinycity" --output "$S1" "${common[@]}" --set train.mode=supervised \
     --set train.time_limit_minutes="$STAGE1_MIN" --set data.val_max_images=60 \
     --set output.checkpoint_every_steps=200
 fi
+touch "$S1/done"
 MODEL="$S1/best.ckpt"
 
 # 3. Stage 2 on the real clip.
 if [ -d "$CLIP/$DRIVE" ]; then
   for f in $(seq 11 18); do echo "$DRIVE $f l"; done > "$OUT/clip_train.txt"
   for f in $(seq 0 8); do echo "$DRIVE $f l"; done > "$OUT/clip_eval.txt"
+fi
+if [ -d "$CLIP/$DRIVE" ] && [ "$STAGE2_MIN" != 0 ]; then
   S2="$OUT/stage2"
   if [ ! -f "$S2/last.ckpt" ]; then
     "$BIN/scat-train" --data "$CLIP" --output "$S2" "${common[@]}" \
