@@ -57,9 +57,11 @@ HAVE_CLIP=""
 if [ -d "$CLIP/$DRIVE" ]; then
   HAVE_CLIP=1
   CLIP_SPLIT="$OUT/clip_split.txt"
-  n=$(ls "$CLIP/$DRIVE/image_02/data" | wc -l)
-  [ "$CLIP_IMAGES" -gt 0 ] && [ "$CLIP_IMAGES" -lt "$n" ] && n=$CLIP_IMAGES
-  for f in $(seq 0 $((n - 1))); do echo "$DRIVE $f l"; done > "$CLIP_SPLIT"
+  # Every frame with a Velodyne scan (the clip has scans for its first frames only).
+  for scan in "$CLIP/$DRIVE"/velodyne_points/data/*.bin; do
+    f=$(basename "$scan" .bin)
+    echo "$DRIVE $((10#$f)) l"
+  done | head -n "$(( CLIP_IMAGES > 0 ? CLIP_IMAGES : 100000 ))" > "$CLIP_SPLIT"
   if [ ! -d "$OUT/clip_c/fog" ]; then
     "$BIN/scat-corrupt" --input "$CLIP" --split "$CLIP_SPLIT" --output "$OUT/clip_c" --corruption all --severity all --size 640x192
   fi
@@ -106,9 +108,13 @@ done
 
 # Clean + 18 x 5 corrupted evaluations (CE against our baseline is computed by the report).
 evaluate() {  # model, data root, split, gt, corrupted folder, json
-  if [ ! -f "$6" ]; then
-    "$BIN/scat-eval" --model "$OUT/runs/$1/last.ckpt" --data "$2" --split "$3" --gt "$4" --corruptions all --severities 1-5 \
-      --kittic "$5" --json "$6" > /dev/null
+  if [ ! -f "$6" ] && [ ! -f "${6%.json}_clean.json" ]; then
+    if ! "$BIN/scat-eval" --model "$OUT/runs/$1/last.ckpt" --data "$2" --split "$3" --gt "$4" --corruptions all \
+      --severities 1-5 --kittic "$5" --json "$6" > "${6%.json}.log" 2>&1; then
+      # RoboDepth's RR is undefined for a model whose clean DEE is >= 1: keep its clean metrics.
+      tail -n 1 "${6%.json}.log"
+      "$BIN/scat-eval" --model "$OUT/runs/$1/last.ckpt" --data "$2" --split "$3" --gt "$4" --json "${6%.json}_clean.json" > /dev/null
+    fi
   fi
 }
 mkdir -p "$OUT/eval"

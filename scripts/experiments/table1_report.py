@@ -60,6 +60,10 @@ def table(out, models, dataset, title):
     for m in models:
         r = reports.get(m)
         if r is None:
+            c = load(os.path.join(out, "eval", f"{m}_{dataset}_clean.json"))
+            if c is not None:  # the robustness evaluation was refused (clean DEE >= 1)
+                lines.append("| " + " | ".join([LABELS.get(m, m), "n/a", "n/a"] + ["n/a"] * 7 +
+                                               [f"{c['abs_rel']:.3f}", f"{c['a1']:.3f}", str(c.get("num_images", ""))]) + " |")
             continue
         s = suite_means(r)
         lines.append("| " + " | ".join([LABELS.get(m, m), f"{mce_against(r, base):.2f}", f"{r['robustness']['mrr']:.2f}"] +
@@ -67,7 +71,9 @@ def table(out, models, dataset, title):
                                        [f"{r['abs_rel']:.3f}", f"{r['a1']:.3f}", str(r.get("num_images", ""))]) + " |")
     lines.append("")
     lines.append("Corrupted-suite columns: means over the 18 corruptions x 5 severities. "
-                 "mCE is normalised by our baseline (100 = the baseline).")
+                 "mCE is normalised by our baseline (100 = the baseline). n/a: scat-eval refused the "
+                 "robustness metrics because the model's clean DEE = (abs_rel - a1 + 1) / 2 is >= 1 "
+                 "(RoboDepth's RR is undefined there); its clean metrics are shown.")
     return "\n".join(lines) + "\n"
 
 
@@ -77,7 +83,8 @@ def ablation(out):
     for label, m in rows:
         r = load(os.path.join(out, "eval", f"{m}_tinycity.json"))
         if r is None:
-            lines.append(f"| {label} | – | – | – | not run |")
+            c = load(os.path.join(out, "eval", f"{m}_tinycity_clean.json"))
+            lines.append(f"| {label} | {c['abs_rel']:.3f} | n/a | n/a | clean DEE >= 1 |" if c else f"| {label} | – | – | – | not run |")
             continue
         s = suite_means(r)
         lines.append(f"| {label} | {r['abs_rel']:.3f} | {s['abs_rel']:.3f} | {r['robustness']['mrr']:.2f} | |")
@@ -124,14 +131,19 @@ def main():
     results_dir = os.path.dirname(a.results) or "."
     doc = ["# Table 1 on TinyCity and the real KITTI clip", "",
            "Written by `scripts/experiments/table1.sh` (do not edit by hand; rerun it).", "",
-           f"Budget: `{a.budget}`. Every model is trained from scratch with the same seed and step "
-           "budget (`train.max_steps`), evaluated from its `last.ckpt`.", "",
+           f"Budget: `{a.budget}`. Every model starts from the same supervised TinyCity pre-training "
+           "(PRETRAIN_STEPS; from random weights when 0), then trains with the same seed and step budget "
+           "(`train.max_steps`) and is evaluated from its `last.ckpt`.", "",
            table(a.out, models, "tinycity", "TinyCity test split (annotated exact depth), 18 x 5 corruptions"),
            table(a.out, models, "clip", "Real KITTI clip (Velodyne ground truth), 18 x 5 corruptions"),
            "### Ablation (TinyCity)", "", ablation(a.out),
            "### Gradient cosine cos(g_clean, g_adv) over training", "", cosines(a.out, models, results_dir),
            "### Training cost", "", timings(a.out, models),
            "### The paper's numbers (MonoDepth2 R18, 640x192, KITTI; for shape only)", "", PAPER, ""]
+    notes = os.path.join(results_dir, "table1_notes.md")
+    if os.path.exists(notes):  # hand-written reading of the last run, kept across reruns
+        with open(notes) as f:
+            doc[4:4] = [f.read()]
     tmp = a.results + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(doc))
