@@ -10,7 +10,9 @@ double Dot(const GradientList& a, const GradientList& b) {
   double sum = 0;
   for (size_t i = 0; i < a.size() && i < b.size(); ++i) {
     if (!a[i].defined() || !b[i].defined()) continue;
-    sum += (a[i].to(torch::kDouble) * b[i].to(torch::kDouble)).sum().item<double>();
+    // One fused pass per tensor (no double copies of ~27M gradients); the per-tensor sums add
+    // up in double.
+    sum += torch::dot(a[i].reshape(-1), b[i].reshape(-1)).item<double>();
   }
   return sum;
 }
