@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/test_util.h"
 #include "tests/server/server_test_util.h"
 
 namespace scat::serve {
@@ -18,23 +19,6 @@ namespace {
 
 using namespace testing;
 namespace fs = std::filesystem;
-
-struct Outcome {
-  int code;
-  std::string output;
-};
-
-Outcome Shell(const std::string& cmd) {
-  Outcome r{-1, ""};
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 std::string Read(const fs::path& p) {
   std::ifstream f(p);
@@ -64,7 +48,7 @@ class Pki {
 
  private:
   bool Run(const std::string& cmd) {
-    Outcome o = Shell(cmd);
+    scat::testing::ProcResult o = scat::testing::Exec(cmd);
     log_ += cmd + "\n" + o.output;
     return o.code == 0;
   }
@@ -75,7 +59,7 @@ class Pki {
 class TlsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (Shell("command -v openssl").code != 0) GTEST_SKIP() << "no openssl command";
+    if (scat::testing::Exec("command -v openssl").code != 0) GTEST_SKIP() << "no openssl command";
     pki_ = std::make_unique<Pki>(tmp_.path());
     ASSERT_TRUE(pki_->MakeCa("ca") && pki_->MakeCa("other_ca") &&
                 pki_->MakeCert("ca", "server", "subjectAltName=IP:127.0.0.1,DNS:localhost") &&
@@ -152,13 +136,13 @@ TEST_F(TlsTest, ClientsSpeakMutualTlsWithTheirFlags) {
   const std::string tls = " --tls-ca " + pki_->P("ca.pem") + " --tls-cert " + pki_->P("client.pem") +
                           " --tls-key " + pki_->P("client.key");
   if (fs::exists(Bin() + "/scat-client")) {
-    Outcome ok = Shell(Bin() + "/scat-client health --server " + address_ + tls);
+    scat::testing::ProcResult ok = scat::testing::Exec(Bin() + "/scat-client health --server " + address_ + tls);
     EXPECT_EQ(ok.code, 0) << ok.output;
     EXPECT_NE(ok.output.find("ready: SERVING"), std::string::npos) << ok.output;
-    Outcome no_cert = Shell(Bin() + "/scat-client health --server " + address_ + " --tls-ca " + pki_->P("ca.pem"));
+    scat::testing::ProcResult no_cert = scat::testing::Exec(Bin() + "/scat-client health --server " + address_ + " --tls-ca " + pki_->P("ca.pem"));
     EXPECT_EQ(no_cert.code, 1) << no_cert.output;
     EXPECT_NE(no_cert.output.find("UNAVAILABLE"), std::string::npos) << no_cert.output;
-    Outcome half = Shell(Bin() + "/scat-client health --server " + address_ + " --tls-cert " + pki_->P("client.pem"));
+    scat::testing::ProcResult half = scat::testing::Exec(Bin() + "/scat-client health --server " + address_ + " --tls-cert " + pki_->P("client.pem"));
     EXPECT_EQ(half.code, 2) << half.output;
     EXPECT_NE(half.output.find("--tls-cert and --tls-key go together"), std::string::npos) << half.output;
   } else {
@@ -168,10 +152,10 @@ TEST_F(TlsTest, ClientsSpeakMutualTlsWithTheirFlags) {
   if (fs::exists(stubs + "/scatdepth/v1/depth_service_pb2.py")) {
     const std::string py = "PYTHONPATH=clients/python SCAT_PYTHON_STUBS=" + stubs +
                            " /usr/bin/python3 -m scatdepth_client --timeout 10 --server " + address_;
-    Outcome ok = Shell(py + tls + " health");
+    scat::testing::ProcResult ok = scat::testing::Exec(py + tls + " health");
     EXPECT_EQ(ok.code, 0) << ok.output;
     EXPECT_NE(ok.output.find("ready"), std::string::npos) << ok.output;
-    Outcome no_cert = Shell(py + " --tls-ca " + pki_->P("ca.pem") + " health");
+    scat::testing::ProcResult no_cert = scat::testing::Exec(py + " --tls-ca " + pki_->P("ca.pem") + " health");
     EXPECT_EQ(no_cert.code, 1) << no_cert.output;
     EXPECT_NE(no_cert.output.find("UNAVAILABLE"), std::string::npos) << no_cert.output;
   } else {
