@@ -10,10 +10,12 @@
 #include <atomic>
 #include <ctime>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <thread>
 
+#include "core/util/allocator.h"
 #include "core/corrupt/corruption.h"
 #include "core/io/image.h"
 
@@ -96,6 +98,7 @@ void BM_All90(benchmark::State& state) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::printf("%s\n", scat::ConfigureAllocator().c_str());
   for (const auto& c : corrupt::ListCorruptions())
     for (int s = 1; s <= 5; ++s)
       benchmark::RegisterBenchmark(("BM_Case/" + c.name + "/" + std::to_string(s)).c_str(), BM_Case, c.name, s)

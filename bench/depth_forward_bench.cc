@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <functional>
 
+#include "core/util/allocator.h"
 #include "core/model/depth_net.h"
 #include "core/model/inference_depth_net.h"
 
@@ -68,6 +69,7 @@ double ConvPeakGflops(int iters) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::printf("%s\n", scat::ConfigureAllocator().c_str());
   CLI::App app{"bench-depth-forward: DepthNet-R18 640x192 forward, plain vs fast path"};
   int threads = 2, iters = 10;
   std::vector<int> batches = {1, 4};

@@ -39,6 +39,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/util/allocator.h"
 #include "bench/bench_clock.h"
 #include "core/checkpoint/model_checkpoint.h"
 #include "core/util/threads.h"
@@ -253,6 +254,7 @@ double ProbeFrames(DepthServer& s, double live_batches) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::printf("%s\n", scat::ConfigureAllocator().c_str());
   CLI::App app{"bench-serve: scat-serve end to end vs the in-process forward time"};
   std::string model;
   double seconds = 20, overload_seconds = 120, probe_interval = 2, paced_load = 0.3;

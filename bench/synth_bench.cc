@@ -18,6 +18,7 @@
 
 #include <thread>
 
+#include "core/util/allocator.h"
 #include "bench/bench_clock.h"
 #include "core/io/depth_png.h"
 #include "core/io/image.h"
@@ -29,6 +30,7 @@ using scat::bench::CpuSeconds;
 using scat::bench::Seconds;
 
 int main(int argc, char** argv) {
+  std::printf("%s\n", scat::ConfigureAllocator().c_str());
   CLI::App app{"bench-synth: TinyCity rendering speed"};
   synth::SceneOptions so;
   int threads = 0;

@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/util/allocator.h"
 #include "bench/bench_clock.h"
 #include "core/kitti/split.h"
 #include "core/synth/dataset_writer.h"
@@ -41,6 +42,7 @@ double Reference(int w) { return w == 320 ? 2.73 : w == 640 ? 0.95 : 0.0; }
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::printf("%s\n", scat::ConfigureAllocator().c_str());
   CLI::App app{"bench-train-step: training throughput of the baseline step"};
   std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"}, modes = {"baseline"};
   int batch = 4, steps = 6, warmup = 2, threads = 0, workers = 2;

@@ -60,7 +60,7 @@ endfunction()
 function(scat_test name)
   cmake_parse_arguments(T "" "" "LABELS;DEPENDS;LIBS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE scat_core ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE scat_core ${T_LIBS} GTest::gtest scat_test_main)
   scat_apply_conventions(${name})
   add_test(NAME ${name} COMMAND ${name} --gtest_brief=1 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <thread>
 
+#include "core/util/allocator.h"
 #include "core/util/threads.h"
 #include "server/config/server_options.h"
 #include "server/depth_server.h"
@@ -19,6 +20,7 @@ using namespace scat;
 using namespace scat::serve;
 
 int main(int argc, char** argv) {
+  const std::string allocator = scat::ConfigureAllocator();
   CLI::App app{"scat-serve: real-time monocular depth over gRPC"};
   ServerOptions flags;
   std::string config, log_level = "info";
@@ -122,6 +124,7 @@ int main(int argc, char** argv) {
 
   const int torch_threads = ConfigureTorchThreads(options.torch_threads);
   spdlog::info("event=torch_threads threads={}", torch_threads);
+  spdlog::info("event=allocator policy=\"{}\"", allocator);
 
   // Block the stop signals before any thread starts, so that only sigwait() sees them.
   sigset_t stop_signals;

@@ -1,6 +1,11 @@
 # One GoogleTest binary per area: tests/<folder>/<area>/*.cc -> test_<folder>_<area>.
 # Areas named `slow` (tests/<folder>/slow/) are labelled `slow` and left out of the default
 # run; everything else is labelled `unit`.
+# tests/test_main.cc: the shared main() (the binaries' malloc policy, then GoogleTest).
+add_library(scat_test_main STATIC test_main.cc)
+target_link_libraries(scat_test_main PRIVATE scat_core GTest::gtest)
+scat_apply_conventions(scat_test_main)
+
 file(GLOB SCAT_TEST_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      ${CMAKE_CURRENT_SOURCE_DIR}/*/*/*.cc)
 set(SCAT_TEST_AREAS)

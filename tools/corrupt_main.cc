@@ -22,6 +22,7 @@
 
 #include <unistd.h>
 
+#include "core/util/allocator.h"
 #include "core/corrupt/corruption.h"
 #include "core/io/file.h"
 #include "core/io/image.h"
@@ -84,6 +85,7 @@ StatusOr<cv::Mat> LoadFrame(const fs::path& p, int w, int h) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   CLI::App app{"scat-corrupt: KITTI-C (RoboDepth) corruptions"};
   std::string input, output, corruption = "all", severity = "all", split, frost_dir, size = "640x192";
   uint32_t seed = 42;

@@ -12,12 +12,14 @@
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
+#include "core/util/allocator.h"
 #include "core/checkpoint/checkpoint.h"
 #include "core/checkpoint/model_checkpoint.h"
 
 using namespace scat;
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   CLI::App app{"scat-export: a serving checkpoint (no trainer state, optional fp16, optional no pose)"};
   std::string input, output;
   bool fp16 = false, no_pose = false;

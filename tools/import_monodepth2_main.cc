@@ -2,11 +2,13 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "core/util/allocator.h"
 #include "core/checkpoint/monodepth2_import.h"
 
 using namespace scat;
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   CLI::App app{"scat-import-monodepth2: convert Monodepth2 weights to a scatdepth checkpoint"};
   Monodepth2Files f;
   std::string output;

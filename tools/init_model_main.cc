@@ -4,11 +4,13 @@
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
+#include "core/util/allocator.h"
 #include "core/checkpoint/model_checkpoint.h"
 
 using namespace scat;
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   CLI::App app{"scat-init-model: write an untrained scatdepth checkpoint"};
   std::string output, kappa_form = "constant";
   Architecture arch;

@@ -3,11 +3,13 @@
 
 #include <iostream>
 
+#include "core/util/allocator.h"
 #include "core/checkpoint/model_checkpoint.h"
 
 using namespace scat;
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   CLI::App app{"scat-inspect: verify a .ckpt and print its metadata"};
   std::string path;
   bool tensors = false;

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 
+#include "core/util/allocator.h"
 #include "core/estimator/depth_estimator.h"
 #include "core/io/colormap.h"
 #include "core/io/depth_png.h"
@@ -43,6 +44,7 @@ Status PredictOne(const DepthEstimator& est, const fs::path& in, const fs::path&
 }  // namespace
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   CLI::App app{"scat-predict: depth maps from a scatdepth model"};
   std::string model, input, output, device = "cpu";
   std::vector<std::string> formats = {"npy", "png16", "color"};

@@ -8,11 +8,13 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "core/util/allocator.h"
 #include "core/synth/dataset_writer.h"
 
 using namespace scat;
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   CLI::App app{"scat-synth: TinyCity, a synthetic street dataset in the KITTI raw layout"};
   synth::TinyCityOptions o;
   synth::SceneOptions& s = o.scene;

@@ -21,6 +21,7 @@
 #include <iostream>
 #include <optional>
 
+#include "core/util/allocator.h"
 #include "core/checkpoint/metadata.h"
 #include "core/corrupt/frost_textures.h"
 #include "core/estimator/depth_estimator.h"
@@ -66,6 +67,7 @@ std::string Fixed(double v, int decimals) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   spdlog::set_default_logger(spdlog::stderr_color_mt("scat-eval"));
   CLI::App app{"scat-eval: Eigen-protocol depth evaluation and KITTI-C robustness metrics"};
   std::string model, baseline, data, split, gt_name, report, json_path, device = "cpu";

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "core/util/allocator.h"
 #include "trainer/train/config.h"
 #include "trainer/train/progress.h"
 #include "trainer/train/trainer.h"
@@ -43,6 +44,7 @@ std::string OptionsHelp() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  scat::ConfigureAllocator();
   CLI::App app{"scat-train: self-supervised monocular depth training"};
   std::string config_file, data, output;
   std::vector<std::string> overrides;
