@@ -11,6 +11,10 @@ namespace scat::loss {
 namespace F = torch::nn::functional;
 
 torch::Tensor IdentityErrors(const torch::Tensor& target, const std::vector<torch::Tensor>& sources) {
+  return IdentityErrors(PhotometricTarget(target), sources);
+}
+
+torch::Tensor IdentityErrors(const PhotometricTarget& target, const std::vector<torch::Tensor>& sources) {
   std::vector<torch::Tensor> errors;
   errors.reserve(sources.size());
   for (const auto& s : sources) errors.push_back(PhotometricError(s, target));
@@ -21,9 +25,10 @@ LossOutput MonodepthLoss(const LossInputs& in, const MonodepthLossOptions& optio
   const int64_t height = in.target.size(2), width = in.target.size(3);
   const int64_t num_sources = static_cast<int64_t>(in.sources.size());
   LossOutput out;
+  const PhotometricTarget target(in.target);
   torch::Tensor identity;
   if (options.automask) {
-    identity = IdentityErrors(in.target, in.sources);
+    identity = IdentityErrors(target, in.sources);
     if (options.keep_maps) out.identity = identity;
     if (options.identity_noise > 0) identity = identity + torch::randn_like(identity) * options.identity_noise;
   }
@@ -39,7 +44,7 @@ LossOutput MonodepthLoss(const LossInputs& in, const MonodepthLossOptions& optio
     for (int64_t i = 0; i < num_sources; ++i) {
       auto grid = Project3D(points, in.K, in.transforms[i], static_cast<int>(height), static_cast<int>(width));
       auto warped = SampleWithGrid(in.sources[i], grid);
-      errors.push_back(PhotometricError(warped, in.target));
+      errors.push_back(PhotometricError(warped, target));
       if (options.keep_maps && s == 0) out.warped.push_back(warped);
     }
     auto reprojection = torch::cat(errors, 1);

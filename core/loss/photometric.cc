@@ -1,36 +1,78 @@
 #include "core/loss/photometric.h"
 
+#include <torch/autograd.h>
 #include <torch/nn/functional.h>
 
 namespace scat::loss {
 namespace F = torch::nn::functional;
 
 namespace {
-torch::Tensor Pool3(const torch::Tensor& t) {
-  return F::avg_pool2d(t, F::AvgPool2dFuncOptions(3).stride(1));
+constexpr double kC1 = 0.01 * 0.01;
+constexpr double kC2 = 0.03 * 0.03;
+
+// Mean over each valid 3x3 window (output 2 smaller in H and W), summed over views in the
+// order of LibTorch's own CPU avg_pool2d (row by row, left to right, then / 9), so that the
+// values agree to the bit with avg_pool2d and with the original Monodepth2 (the loss parity
+// test compares near-ties of identity and reprojection errors).
+torch::Tensor WindowMean3(const torch::Tensor& t) {
+  const int64_t h = t.size(2) - 2, w = t.size(3) - 2;
+  torch::Tensor sum;
+  for (int64_t i = 0; i < 3; ++i) {
+    for (int64_t j = 0; j < 3; ++j) {
+      auto view = t.slice(2, i, i + h).slice(3, j, j + w);
+      sum = sum.defined() ? sum.add_(view) : view.clone();
+    }
+  }
+  return sum.div_(9);
+}
+
+// avg_pool2d(kernel 3, stride 1, no padding) as an autograd function (the CPU kernel of
+// avg_pool2d and its backward are scalar loops: several times slower than these whole-tensor
+// adds). The adjoint of a valid correlation with a constant kernel is the full correlation
+// with it: the gradient zero-padded by 2, window-averaged.
+class Mean3 : public torch::autograd::Function<Mean3> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext*, const torch::Tensor& x) { return WindowMean3(x); }
+  static torch::autograd::tensor_list backward(torch::autograd::AutogradContext*, torch::autograd::tensor_list grad) {
+    return {WindowMean3(F::pad(grad[0], F::PadFuncOptions({2, 2, 2, 2})))};
+  }
+};
+
+torch::Tensor Pool3(const torch::Tensor& t) { return Mean3::apply(t); }
+
+torch::Tensor ReflectPad1(const torch::Tensor& t) {
+  return F::pad(t, F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReflect));
 }
 }  // namespace
 
-torch::Tensor SsimError(const torch::Tensor& x_in, const torch::Tensor& y_in) {
-  constexpr double kC1 = 0.01 * 0.01;
-  constexpr double kC2 = 0.03 * 0.03;
-  auto pad = F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReflect);
-  auto x = F::pad(x_in, pad);
-  auto y = F::pad(y_in, pad);
+PhotometricTarget::PhotometricTarget(const torch::Tensor& target) : image_(target), padded_(ReflectPad1(target)) {
+  mu_ = Pool3(padded_);
+  mu_sq_ = mu_ * mu_;
+  sigma_ = Pool3(padded_ * padded_) - mu_sq_;
+}
+
+// The expression order is the original's (every product and sum associated the same way), for
+// the bit-level agreement above.
+torch::Tensor SsimError(const torch::Tensor& x_in, const PhotometricTarget& y) {
+  auto x = ReflectPad1(x_in);
   auto mu_x = Pool3(x);
-  auto mu_y = Pool3(y);
   auto sigma_x = Pool3(x * x) - mu_x * mu_x;
-  auto sigma_y = Pool3(y * y) - mu_y * mu_y;
-  auto sigma_xy = Pool3(x * y) - mu_x * mu_y;
-  auto n = (2 * mu_x * mu_y + kC1) * (2 * sigma_xy + kC2);
-  auto d = (mu_x * mu_x + mu_y * mu_y + kC1) * (sigma_x + sigma_y + kC2);
+  auto sigma_xy = Pool3(x * y.padded_) - mu_x * y.mu_;
+  auto n = (2 * mu_x * y.mu_ + kC1) * (2 * sigma_xy + kC2);
+  auto d = (mu_x * mu_x + y.mu_sq_ + kC1) * (sigma_x + y.sigma_ + kC2);
   return torch::clamp((1 - n / d) / 2, 0, 1);
 }
 
-torch::Tensor PhotometricError(const torch::Tensor& pred, const torch::Tensor& target, double ssim_weight) {
-  auto l1 = (target - pred).abs().mean(1, /*keepdim=*/true);
+torch::Tensor SsimError(const torch::Tensor& x, const torch::Tensor& y) { return SsimError(x, PhotometricTarget(y)); }
+
+torch::Tensor PhotometricError(const torch::Tensor& pred, const PhotometricTarget& target, double ssim_weight) {
+  auto l1 = (target.image() - pred).abs().mean(1, /*keepdim=*/true);
   auto ssim = SsimError(pred, target).mean(1, /*keepdim=*/true);
   return ssim_weight * ssim + (1 - ssim_weight) * l1;
+}
+
+torch::Tensor PhotometricError(const torch::Tensor& pred, const torch::Tensor& target, double ssim_weight) {
+  return PhotometricError(pred, PhotometricTarget(target), ssim_weight);
 }
 
 torch::Tensor EdgeAwareSmoothness(const torch::Tensor& disp, const torch::Tensor& image) {

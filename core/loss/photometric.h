@@ -2,6 +2,9 @@
 //
 //   SsimError(x, y)        = clamp((1 − SSIM(x, y)) / 2, 0, 1) per channel, SSIM over 3x3
 //                            average pooling of reflection-padded inputs, C1 = 0.01², C2 = 0.03²
+//                            (the 3x3 mean runs as whole-tensor adds with its own adjoint as
+//                            the backward pass: the same values as avg_pool2d, to the bit, in
+//                            a fraction of its CPU time)
 //   PhotometricError(p, t) = 0.85 · mean_c SsimError + 0.15 · mean_c |p − t|      (B, 1, H, W)
 //   EdgeAwareSmoothness(d, I): mean |∂x d| e^{−mean_c |∂x I|} + mean |∂y d| e^{−mean_c |∂y I|}
 //
@@ -16,8 +19,25 @@ namespace scat::loss {
 // Weight of the SSIM term in PhotometricError (the L1 term gets 1 − this).
 inline constexpr double kSsimWeight = 0.85;
 
+// The parts of SSIM that depend on the target alone (its padded image, local mean and
+// variance), computed once and shared by every comparison against that target: Monodepth2
+// compares 2 sources x 4 scales plus the 2 identity maps against one target frame.
+// Differentiable with respect to the target like the rest.
+class PhotometricTarget {
+ public:
+  explicit PhotometricTarget(const torch::Tensor& target);
+  const torch::Tensor& image() const { return image_; }
+
+ private:
+  friend torch::Tensor SsimError(const torch::Tensor& x, const PhotometricTarget& y);
+  torch::Tensor image_, padded_, mu_, mu_sq_, sigma_;
+};
+
+torch::Tensor SsimError(const torch::Tensor& x, const PhotometricTarget& y);
 torch::Tensor SsimError(const torch::Tensor& x, const torch::Tensor& y);
 
+torch::Tensor PhotometricError(const torch::Tensor& pred, const PhotometricTarget& target,
+                               double ssim_weight = kSsimWeight);
 torch::Tensor PhotometricError(const torch::Tensor& pred, const torch::Tensor& target,
                                double ssim_weight = kSsimWeight);
 

@@ -15,6 +15,36 @@ torch::Tensor Noise(int64_t h, int64_t w, uint64_t seed) {
   return torch::rand({1, 3, h, w}, gen, torch::kFloat);
 }
 
+// SSIM written the plain way, with avg_pool2d (as the original Monodepth2 computes it).
+torch::Tensor PlainSsimError(const torch::Tensor& x_in, const torch::Tensor& y_in) {
+  namespace F = torch::nn::functional;
+  auto pad = F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReflect);
+  auto pool = [](const torch::Tensor& t) { return F::avg_pool2d(t, F::AvgPool2dFuncOptions(3).stride(1)); };
+  auto x = F::pad(x_in, pad), y = F::pad(y_in, pad);
+  auto mu_x = pool(x), mu_y = pool(y);
+  auto sigma_x = pool(x * x) - mu_x * mu_x, sigma_y = pool(y * y) - mu_y * mu_y;
+  auto sigma_xy = pool(x * y) - mu_x * mu_y;
+  auto n = (2 * mu_x * mu_y + 0.01 * 0.01) * (2 * sigma_xy + 0.03 * 0.03);
+  auto d = (mu_x * mu_x + mu_y * mu_y + 0.01 * 0.01) * (sigma_x + sigma_y + 0.03 * 0.03);
+  return torch::clamp((1 - n / d) / 2, 0, 1);
+}
+
+TEST(SsimErrorTest, SameBitsAndGradientsAsThePlainAvgPoolForm) {
+  auto x = Noise(23, 37, 5).repeat({2, 1, 1, 1}).requires_grad_(true);
+  auto y = Noise(23, 37, 6).repeat({2, 1, 1, 1}).requires_grad_(true);
+  auto plain = PlainSsimError(x, y);
+  auto fast = SsimError(x, y);
+  EXPECT_EQ((fast - plain).abs().max().item<double>(), 0.0);
+  auto w = Noise(23, 37, 7).repeat({2, 1, 1, 1});
+  auto g_plain = torch::autograd::grad({(plain * w).sum()}, {x, y});
+  auto g_fast = torch::autograd::grad({(fast * w).sum()}, {x, y});
+  for (int i = 0; i < 2; ++i) {
+    const double scale = g_plain[i].abs().max().item<double>();
+    ASSERT_GT(scale, 0);
+    EXPECT_LT((g_fast[i] - g_plain[i]).abs().max().item<double>(), 1e-5 * scale) << "input " << i;
+  }
+}
+
 TEST(SsimErrorTest, IdenticalImagesHaveZeroError) {
   auto x = Noise(16, 20, 1);
   EXPECT_LT(SsimError(x, x).abs().max().item<double>(), 1e-6);
