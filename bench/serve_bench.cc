@@ -6,6 +6,7 @@
 //   2. closed loop, concurrency 1, 4, 16 over loopback gRPC (raw BGR frames, float32 depth
 //      back): p50 / p99, throughput; ratios p50(c=1) / F - 1 (server overhead) and
 //      throughput(c=16) x F (the target is >= 0.95).
+//   2b. one StressTest of the frame over all 18 x 5 cases, against 91 x F (target <= 1.2).
 //   3. overload: open loop at 4x the measured capacity for --overload-seconds; counts of OK
 //      and RESOURCE_EXHAUSTED, the live queue's largest depth, and this process's RSS each
 //      second (server and client share the process; the client's part is small and
@@ -18,6 +19,7 @@
 //
 //   bench-serve [--model M.ckpt] [--seconds 20] [--overload-seconds 120] [--quick]
 //               [--torch-threads 0] [--probe-interval 2] [--paced-load 0.3] [--repeat 2]
+//               [--max-batch-size 0]
 //
 // Without --model an untrained DepthNet-R18 at 640x192 is made (weights do not change speed).
 #include <grpcpp/grpcpp.h>
@@ -136,6 +138,25 @@ std::unique_ptr<pb::DepthService::Stub> Stub(const DepthServer& s) {
       grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(s.port()), grpc::InsecureChannelCredentials(), args));
 }
 
+// One StressTest of `image` over all 18 corruptions x 5 severities: wall seconds and the
+// number of cases in the report (0 when the call failed).
+std::pair<double, int> StressSeconds(pb::DepthService::Stub& stub, const pb::Image& image) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(10));
+  pb::StressTestRequest req;
+  *req.mutable_image() = image;
+  const auto t0 = Clock::now();
+  auto reader = stub.StressTest(&ctx, req);
+  pb::StressTestResponse resp;
+  int cases = 0;
+  while (reader->Read(&resp))
+    if (resp.has_report()) cases = resp.report().cases_size();
+  const grpc::Status s = reader->Finish();
+  const double seconds = Seconds(t0);
+  if (!s.ok()) std::fprintf(stderr, "StressTest: %s\n", s.error_message().c_str());
+  return {seconds, s.ok() ? cases : 0};
+}
+
 Load ClosedLoop(pb::DepthService::Stub& stub, const pb::EstimateRequest& req, int concurrency, double seconds) {
   std::vector<Load> per(concurrency);
   std::vector<std::thread> threads;
@@ -234,8 +255,11 @@ void PrintLoad(const char* name, const Load& l) {
   if (l.other) std::printf("    first other error: %s\n", l.first_error.c_str());
 }
 
+int g_max_batch_size = 0;  // --max-batch-size; 0 keeps the server's default
+
 ServerOptions Options(const std::string& model) {
   ServerOptions o;
+  if (g_max_batch_size > 0) o.batching.max_batch_size = g_max_batch_size;
   o.model_path = model;
   o.host = "127.0.0.1";
   o.port = 0;
@@ -269,6 +293,9 @@ int main(int argc, char** argv) {
   app.add_option("--paced-load", paced_load, "open-loop load of the paced probe phases, x capacity")
       ->capture_default_str();
   app.add_option("--repeat", repeat, "probe off / on phase pairs")->capture_default_str();
+  app.add_option("--max-batch-size", g_max_batch_size,
+                 "server max_batch_size in the latency and overload phases (0: the server's default)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows when redirected to a file
   if (quick) {
@@ -322,6 +349,11 @@ int main(int argc, char** argv) {
               Percentile(c1.latency, 0.5) / f - 1, Percentile(c1.latency, 0.5) / Percentile(c1.inference, 0.5) - 1);
   const double thr16 = c16.ok / c16.seconds;
   std::printf("RATIO throughput(c=16) x F = %.3f (target >= 0.95)\n", thr16 * f);
+
+  // A full StressTest (90 cases + the clean pass) against 91 forward passes.
+  const auto [stress_s, stress_cases] = StressSeconds(*stub, req.image());
+  std::printf("StressTest: %d cases in %.2f s (91 x F = %.2f s)\n", stress_cases, stress_s, 91 * f);
+  std::printf("RATIO StressTest(90 cases) / (91 x F) = %.3f (target <= 1.2)\n", stress_s / (91 * f));
 
   // Overload at 4x capacity.
   const double capacity = std::max(thr16, c1.ok / c1.seconds);
