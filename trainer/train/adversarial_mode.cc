@@ -27,6 +27,7 @@
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -111,6 +112,7 @@ class AdversarialMode : public TrainingMode {
       auto t1 = std::chrono::steady_clock::now();
       adam_.zero_grad();
       clean.loss.total.backward();
+      if (step_ < c_.config.freeze_depth_steps) return PoseWarmUpStep(clean, loss_clean, t1, stats);
       clean = {};
       const adv::GradientList g_clean = Gradients(theta_);
       adam_.zero_grad();
@@ -171,6 +173,7 @@ class AdversarialMode : public TrainingMode {
       stats.extra["adv_weight"] = w;
       stats.extra["delta_rms"] = delta_rms;
       stats.extra["buffer_size"] = static_cast<double>(history_.size());
+      if (c_.config.freeze_depth_steps > 0) stats.extra["depth_frozen"] = 0.0;
     } catch (const c10::Error& e) {
       return InternalError(std::string("training step failed: ") + e.what_without_backtrace());
     }
@@ -222,9 +225,33 @@ class AdversarialMode : public TrainingMode {
   }
 
  private:
+  // The first train.freeze_depth_steps steps: the clean branch only, and only the pose network
+  // moves (as in baseline), so that a fresh pose network does not drag a pretrained depth
+  // network around and the adversary starts on sensible poses. The clean gradients are in
+  // place.
+  StatusOr<StepStats> PoseWarmUpStep(const SelfSupervisedOutput& clean, double loss_clean,
+                                     std::chrono::steady_clock::time_point t1, StepStats stats) {
+    stats.backward_s = SecondsSince(t1);
+    const auto t2 = std::chrono::steady_clock::now();
+    DropGradients(*c_.depth);
+    adam_.step();
+    ++step_;
+    stats.optimizer_s = SecondsSince(t2);
+    stats.loss = loss_clean;
+    stats.extra["loss_clean"] = loss_clean;
+    stats.extra["depth_frozen"] = 1.0;
+    for (size_t s = 0; s < clean.loss.scales.size(); ++s) {
+      stats.extra["identity_fraction_" + std::to_string(s)] = clean.loss.scales[s].identity_fraction;
+    }
+    return stats;
+  }
+
+  // The adversarial weight: scat.adversarial_weight, ramped linearly over scat.ramp_steps
+  // steps counted from the end of the pose warm-up.
   double AdversarialWeight() const {
     double w = c_.config.adversarial_weight;
-    if (parts_.ramp) w *= std::min(1.0, static_cast<double>(step_ + 1) / static_cast<double>(c_.config.ramp_steps));
+    const double since = static_cast<double>(step_ - c_.config.freeze_depth_steps + 1);
+    if (parts_.ramp) w *= std::clamp(since / static_cast<double>(c_.config.ramp_steps), 0.0, 1.0);
     return w;
   }
 

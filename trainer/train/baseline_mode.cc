@@ -42,10 +42,7 @@ class BaselineMode : public TrainingMode {
       stats.backward_s = SecondsSince(t1);
       auto t2 = std::chrono::steady_clock::now();
       const bool depth_frozen = steps_ < c_.config.freeze_depth_steps;
-      if (depth_frozen) {
-        // Undefined gradients: Adam leaves these parameters and their moments alone.
-        for (auto& p : c_.depth->parameters()) p.mutable_grad().reset();
-      }
+      if (depth_frozen) DropGradients(*c_.depth);
       adam_.step();
       ++steps_;
       stats.optimizer_s = SecondsSince(t2);

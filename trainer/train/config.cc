@@ -60,7 +60,7 @@ const std::vector<Binding>& Bindings() {
       Bind("train.num_workers", &TrainConfig::num_workers, "data-loading threads"),
       Bind("train.prefetch_batches", &TrainConfig::prefetch_batches, "batches prepared ahead of the training step"),
       Bind("train.channels_last", &TrainConfig::channels_last, "keep weights and activations channels-last (NHWC)"),
-      Bind("train.freeze_depth_steps", &TrainConfig::freeze_depth_steps, "baseline/da: train only the pose network for the first N steps (fine-tuning a pretrained depth network)"),
+      Bind("train.freeze_depth_steps", &TrainConfig::freeze_depth_steps, "train only the pose network for the first N steps (fine-tuning a pretrained depth network); ada/scat run only the clean branch then, and their ramp starts after"),
       Bind("loss.num_scales", &TrainConfig::num_scales, "decoder scales in the loss (1-4)"),
       Bind("loss.automask", &TrainConfig::automask, "auto-masking of static pixels (identity reprojection)"),
       Bind("loss.smoothness_weight", &TrainConfig::smoothness_weight, "edge-aware smoothness weight (divided by 2^scale)"),

@@ -55,7 +55,7 @@ struct TrainConfig {
   int num_workers = 2;
   int prefetch_batches = 4;
   bool channels_last = false;  // NHWC weights and activations (oneDNN's fast layout on CPU)
-  int64_t freeze_depth_steps = 0;  // baseline/da: update only the pose network for this many steps
+  int64_t freeze_depth_steps = 0;  // update only the pose network for this many steps (ada/scat: clean branch only)
 
   // loss.*
   int num_scales = 4;

@@ -63,6 +63,12 @@ class TrainingMode {
   }
 };
 
+// Undefined gradients for every parameter of `m`: Adam leaves those parameters and their
+// moments alone (train.freeze_depth_steps).
+inline void DropGradients(torch::nn::Module& m) {
+  for (auto& p : m.parameters()) p.mutable_grad().reset();
+}
+
 // Wall seconds since t (the steps' timings).
 inline double SecondsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

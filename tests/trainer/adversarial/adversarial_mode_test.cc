@@ -139,6 +139,60 @@ TEST_F(AdversarialModeTest, GeneratorAscendsTheAdversarialLossWithTheNetworksFro
   for (size_t i = 1; i < losses.size(); ++i) EXPECT_GT(losses[i], losses[i - 1]) << "step " << i;
 }
 
+// train.freeze_depth_steps in scat: those steps run the clean branch only and move only the
+// pose network; the ramp starts after them.
+TEST_F(AdversarialModeTest, PoseWarmUpStepsMoveOnlyThePoseNetworkAndDelayTheRamp) {
+  TrainConfig c = Config("scat");
+  c.freeze_depth_steps = 2;
+  c.ramp_steps = 4;
+  Nets nets = MakeNets(c);
+  auto mode = MakeMode(c, nets);
+  ASSERT_NE(mode, nullptr);
+  auto sum_abs_change = [](const NamedTensors& a, const NamedTensors& b) {
+    double d = 0;
+    for (size_t i = 0; i < a.size(); ++i) d += (a[i].second - b[i].second).abs().sum().item<double>();
+    return d;
+  };
+  auto snapshot = [](const torch::nn::Module& m) {
+    NamedTensors out;
+    for (const auto& [n, t] : CollectState(m, "")) out.emplace_back(n, t.clone());
+    return out;
+  };
+  const auto state0 = State(*mode);
+  const NamedTensors depth0 = snapshot(*nets.depth), pose0 = snapshot(*nets.pose);
+  for (int i = 0; i < 2; ++i) {
+    auto stats = mode->Step(MakeBatch(static_cast<size_t>(i)));
+    ASSERT_TRUE(stats.ok()) << stats.status();
+    EXPECT_EQ(stats->extra.at("depth_frozen"), 1.0);
+    EXPECT_EQ(stats->extra.count("grad_cos"), 0u) << "no adversarial branch during the warm-up";
+    EXPECT_DOUBLE_EQ(stats->loss, stats->extra.at("loss_clean"));
+  }
+  const NamedTensors depth1 = snapshot(*nets.depth), pose1 = snapshot(*nets.pose);
+  // Batch-norm running statistics move in train mode; the weights must not.
+  double weight_change = 0;
+  for (size_t i = 0; i < depth0.size(); ++i) {
+    if (depth0[i].first.find("running") == std::string::npos && depth0[i].first.find("num_batches") == std::string::npos) {
+      weight_change += (depth1[i].second - depth0[i].second).abs().sum().item<double>();
+    }
+  }
+  EXPECT_EQ(weight_change, 0.0);
+  EXPECT_GT(sum_abs_change(pose1, pose0), 0.0);
+  const auto state1 = State(*mode);
+  for (const auto& [n, t] : state0) {
+    if (n.rfind("scat.generator.", 0) == 0) {
+      EXPECT_TRUE(torch::equal(state1.at(n), t)) << n;
+    }
+  }
+  EXPECT_EQ(state1.at("scat.cos_hist").slice(0, 0, 40).sum().item<double>(), 0.0);
+  EXPECT_EQ(state1.at("scat.step").item<int64_t>(), 2);
+
+  auto stats = mode->Step(MakeBatch(2));
+  ASSERT_TRUE(stats.ok()) << stats.status();
+  EXPECT_EQ(stats->extra.at("depth_frozen"), 0.0);
+  EXPECT_NEAR(stats->extra.at("adv_weight"), 1.0 / 4, 1e-12) << "the ramp counts from the end of the warm-up";
+  EXPECT_GT(sum_abs_change(snapshot(*nets.depth), depth1), 0.0);
+}
+
 TEST_F(AdversarialModeTest, ScatStepsAreFiniteChangeTheGeneratorFillTheBufferAndLogCosines) {
   TrainConfig c = Config("scat");
   c.buffer_push_every_steps = 1;
