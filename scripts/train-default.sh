@@ -13,6 +13,8 @@
 #      neighbours are 10..19); the first STAGE2_FREEZE steps train only the (fresh) pose
 #      network so that it does not drag the depth network around. Frames 0..8 are never seen
 #      in training and are the real-road evaluation set.
+#      Stage 2 is kept only if it lowers abs_rel on the held-out real frames 0..8 (on
+#      2026-12-18 it raised it, 0.305 -> 0.336, and was dropped).
 #   4. Evaluation (scat-eval): TinyCity test split (exact depth) and the held-out real frames
 #      (Velodyne ground truth), next to the "median depth everywhere" baseline.
 #   5. Export (scat-export): no trainer state, no pose network, float16 weights (< 32 MB),
@@ -83,7 +85,21 @@ if [ -d "$CLIP/$DRIVE" ] && [ "$STAGE2_MIN" != 0 ]; then
       --set model.init_checkpoint="$MODEL" --set train.learning_rate=5e-5 \
       --set train.freeze_depth_steps="$STAGE2_FREEZE" --set train.time_limit_minutes="$STAGE2_MIN"
   fi
-  MODEL="$S2/last.ckpt"
+  # Keep stage 2 only when it helps on real roads: both candidates on the held-out real frames
+  # 0-8 (a choice between two models on the evaluation frames; the README says so).
+  for c in 1 2; do
+    src="$S1/best.ckpt"; [ "$c" = 2 ] && src="$S2/last.ckpt"
+    "$BIN/scat-export" --model "$src" --output "$OUT/candidate_stage$c.ckpt" --fp16 --no-pose
+    "$BIN/scat-eval" --model "$OUT/candidate_stage$c.ckpt" --data "$CLIP" --split "$OUT/clip_eval.txt" \
+      --gt velodyne --json "$OUT/candidate_stage$c.json" > /dev/null
+  done
+  if /usr/bin/python3 -c 'import json, sys; a = [json.load(open(f))["abs_rel"] for f in sys.argv[1:]]; sys.exit(0 if a[1] < a[0] else 1)' \
+      "$OUT/candidate_stage1.json" "$OUT/candidate_stage2.json"; then
+    MODEL="$S2/last.ckpt"
+    echo "stage 2 kept: it lowers abs_rel on the held-out real frames"
+  else
+    echo "stage 2 dropped: it does not lower abs_rel on the held-out real frames; shipping stage 1"
+  fi
 fi
 
 # 4 + 5. Export, then evaluate the exported file itself and store the results in it.

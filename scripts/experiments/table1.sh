@@ -11,7 +11,8 @@
 #
 # The paper's models start from ImageNet weights; none can be downloaded here, so by default
 # every model starts from one shared depth network pre-trained for PRETRAIN_STEPS steps with
-# exact TinyCity depth (mode supervised; PRETRAIN_STEPS=0 trains from scratch). CE is
+# exact TinyCity depth (mode supervised; PRETRAIN_STEPS=0 trains from scratch), and the
+# first FREEZE steps of each model train only its fresh pose network. CE is
 # normalised by our own baseline's DEE table, not RoboDepth's MonoDepth2. Everything lands
 # in $OUT; finished runs are reused.
 set -euo pipefail
@@ -23,6 +24,7 @@ W=${W:-128}
 H=${H:-64}
 STEPS=${STEPS:-400}
 PRETRAIN_STEPS=${PRETRAIN_STEPS:-400}
+FREEZE=${FREEZE:-50}  # pose-only warm-up steps of every self-supervised model (after a pre-training)
 BATCH=${BATCH:-4}
 SEED=${SEED:-1}
 SEQUENCES=${SEQUENCES:-10}
@@ -83,6 +85,8 @@ common="--data $DATA --set model.width=$W --set model.height=$H --set train.batc
 --set scat.ramp_steps=$((STEPS / 4 > 0 ? STEPS / 4 : 1)) --set scat.buffer_push_every_steps=$((STEPS / 10 > 0 ? STEPS / 10 : 1))"
 
 init=""
+if [ "$PRETRAIN_STEPS" -eq 0 ]; then FREEZE=0; fi
+common="$common --set train.freeze_depth_steps=$FREEZE"
 if [ "$PRETRAIN_STEPS" -gt 0 ]; then
   pre="$OUT/runs/pretrain"
   if [ ! -f "$pre/done" ]; then
@@ -125,5 +129,5 @@ for m in $MODELS; do
 done
 
 /usr/bin/python3 scripts/experiments/table1_report.py --out "$OUT" --models "$MODELS" --results "$RESULTS" \
-  --budget "W=$W H=$H PRETRAIN_STEPS=$PRETRAIN_STEPS STEPS=$STEPS BATCH=$BATCH SEED=$SEED SEQUENCES=$SEQUENCES FRAMES=$FRAMES EVAL_IMAGES=$EVAL_IMAGES"
+  --budget "W=$W H=$H PRETRAIN_STEPS=$PRETRAIN_STEPS FREEZE=$FREEZE STEPS=$STEPS BATCH=$BATCH SEED=$SEED SEQUENCES=$SEQUENCES FRAMES=$FRAMES EVAL_IMAGES=$EVAL_IMAGES"
 echo "wrote $RESULTS"
