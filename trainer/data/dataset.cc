@@ -12,7 +12,7 @@
 namespace scat::train {
 
 MonoDataset::MonoDataset(SampleList samples, DatasetOptions options)
-    : samples_(std::move(samples)), options_(options) {}
+    : samples_(std::move(samples)), options_(options), cache_(std::make_shared<FrameCache>(options.frame_cache_bytes)) {}
 
 namespace {
 
@@ -49,11 +49,12 @@ StatusOr<Sample> MonoDataset::Get(size_t index, int64_t epoch) const {
   Sample out;
   std::vector<torch::Tensor> clean, aug;
   for (size_t f = 0; f < ref.frames.size(); ++f) {
-    ASSIGN_OR_RETURN(cv::Mat bgr, ReadImage(ref.frames[f]));
-    cv::Mat rgb;
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    ASSIGN_OR_RETURN(cv::Mat resized, corrupt::ResizeLanczos(rgb, options_.width, options_.height));
-    if (draw.flip) cv::flip(resized, resized, 1);
+    ASSIGN_OR_RETURN(cv::Mat resized, cache_->Get(ref.frames[f], options_.width, options_.height));
+    if (draw.flip) {  // into a new image: the cache's must stay as it is
+      cv::Mat flipped;
+      cv::flip(resized, flipped, 1);
+      resized = flipped;
+    }
     if (f == 0) {
       cv::Mat level = resized;
       out.target_pyramid.push_back(ToTensor(level));

@@ -5,18 +5,21 @@
 // filter Monodepth2's loader uses); the target's pyramid is made scale by scale from the
 // previous one with the same filter. Augmentation (augment.h) is drawn from
 // (seed, epoch, index). A flip mirrors cx (cx' = 1 − cx, normalised) so that non-centred
-// calibrations stay right.
+// calibrations stay right. Decoded, resized frames are kept in a FrameCache (frame_cache.h)
+// up to DatasetOptions::frame_cache_bytes; copies of a MonoDataset share it.
 //
 // Thread-safety: Get() is const and may run concurrently (the data loader's workers do).
 #pragma once
 
 #include <torch/types.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/util/status.h"
 #include "trainer/data/augment.h"
+#include "trainer/data/frame_cache.h"
 #include "trainer/data/samples.h"
 
 namespace scat::train {
@@ -52,6 +55,9 @@ struct DatasetOptions {
   // Read the target's annotated depth into Sample::depth_gt (supervised training). Default:
   // false.
   bool load_depth_gt = false;
+  // Memory for decoded, resized frames (frame_cache.h); 0 decodes every frame every time.
+  // Default: 1 GiB (about 11,000 frames at 320x96, 2,800 at 640x192).
+  size_t frame_cache_bytes = size_t{1} << 30;
 };
 
 struct Sample {
@@ -83,9 +89,12 @@ class MonoDataset {
   // Errors of ReadImage naming the file (NOT_FOUND, INVALID_ARGUMENT for undecodable).
   StatusOr<Sample> Get(size_t index, int64_t epoch) const;
 
+  const FrameCache& frame_cache() const { return *cache_; }
+
  private:
   SampleList samples_;
   DatasetOptions options_;
+  std::shared_ptr<FrameCache> cache_;
 };
 
 // Stacks samples; INVALID_ARGUMENT when empty.

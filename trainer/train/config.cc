@@ -36,6 +36,7 @@ const std::vector<Binding>& Bindings() {
       Bind("data.val_split", &TrainConfig::val_split, "validation split; empty = <root>/splits/val_files.txt when present, 'none' = no validation"),
       Bind("data.val_gt", &TrainConfig::val_gt, "validation ground truth: annotated (uint16 PNG) | velodyne"),
       Bind("data.val_max_images", &TrainConfig::val_max_images, "validate on at most this many images; 0 = all"),
+      Bind("data.frame_cache_mb", &TrainConfig::frame_cache_mb, "memory for decoded, resized training frames, MiB (0 = decode every time)"),
       Bind("data.video_intrinsics", &TrainConfig::video_intrinsics, "video source: file with 'fx fy cx cy width height'; empty = <root>/intrinsics.txt"),
       Bind("data.frame_ids", &TrainConfig::frame_ids, "target and source frame offsets, target first"),
       Bind("model.num_layers", &TrainConfig::num_layers, "ResNet depth of both encoders: 18 | 34 | 50"),
@@ -292,6 +293,7 @@ Status ValidateConfig(const TrainConfig& c) {
   if (c.num_scales < 1 || c.num_scales > 4) return bad("loss.num_scales must be 1 to 4");
   if (c.time_limit_minutes < 0) return bad("train.time_limit_minutes must be >= 0");
   if (c.freeze_depth_steps < 0) return bad("train.freeze_depth_steps must be >= 0");
+  if (c.frame_cache_mb < 0) return bad("data.frame_cache_mb must be >= 0");
   if (!(c.learning_rate > 0) || c.scheduler_step_epochs < 1) return bad("train.learning_rate must be > 0 and scheduler_step_epochs >= 1");
   if (!(c.min_depth > 0) || !(c.max_depth > c.min_depth)) return bad("need 0 < model.min_depth < model.max_depth");
   static const std::set<std::string> metrics = {"abs_rel", "sq_rel", "rmse", "rmse_log", "a1", "a2", "a3"};

@@ -27,6 +27,7 @@ struct TrainConfig {
   std::string val_split;            // default: <root>/splits/val_files.txt when it exists
   std::string val_gt = "annotated";  // annotated | velodyne
   int val_max_images = 0;            // 0 = all
+  int64_t frame_cache_mb = 1024;     // decoded, resized training frames kept in memory; 0 = off
   std::string video_intrinsics;     // video source: intrinsics file (default <root>/intrinsics.txt)
   std::string frame_ids = "0,-1,1";
 

@@ -199,6 +199,7 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   dopt.augment_options.hue = config.hue;
   dopt.augment_options.flip_prob = config.flip_prob;
   dopt.load_depth_gt = config.mode == "supervised";
+  dopt.frame_cache_bytes = static_cast<size_t>(config.frame_cache_mb) << 20;
   if (config.mode == "da") {
     ASSIGN_OR_RETURN(dopt.corruption, InputCorruptionOf(config));
     spdlog::info("da mode: {} corruption(s), severities {}, probability {}", dopt.corruption.names.size(), config.da_severities,

@@ -171,6 +171,42 @@ TEST(MonoDatasetTest, TensorsPyramidFlipAndIntrinsics) {
   EXPECT_NEAR(s->frames[2][0].mean().item<float>() * 255, 50, 0.6);
 }
 
+// The frame cache changes nothing but the work: the same tensors with and without it, also
+// when every sample is flipped (the flip must not write into the cached image), and within
+// its byte budget.
+TEST(MonoDatasetTest, FrameCacheGivesTheSameSamplesWithinItsBudget) {
+  testing::TempDir dir;
+  DatasetOptions o;
+  o.width = 64;
+  o.height = 32;
+  o.augment_options.flip_prob = 1.0;
+  auto list = RampSamples(dir, 6);
+  DatasetOptions uncached = o;
+  uncached.frame_cache_bytes = 0;
+  MonoDataset plain(list, uncached), cached(list, o);
+  for (int epoch = 0; epoch < 2; ++epoch) {
+    for (size_t i = 0; i < plain.size(); ++i) {
+      auto a = plain.Get(i, epoch), b = cached.Get(i, epoch);
+      ASSERT_TRUE(a.ok() && b.ok());
+      EXPECT_TRUE(torch::equal(a->frames, b->frames)) << "epoch " << epoch << " sample " << i;
+      EXPECT_TRUE(torch::equal(a->frames_aug, b->frames_aug));
+      for (size_t s = 0; s < a->target_pyramid.size(); ++s) EXPECT_TRUE(torch::equal(a->target_pyramid[s], b->target_pyramid[s]));
+    }
+  }
+  // 4 samples x 3 frames x 2 epochs = 24 reads of 6 distinct frames.
+  EXPECT_EQ(cached.frame_cache().misses(), 6u);
+  EXPECT_EQ(cached.frame_cache().hits(), 18u);
+  EXPECT_EQ(cached.frame_cache().bytes(), 6u * 64 * 32 * 3);
+  EXPECT_EQ(plain.frame_cache().bytes(), 0u);
+  EXPECT_EQ(plain.frame_cache().hits(), 0u);
+
+  DatasetOptions small = o;
+  small.frame_cache_bytes = 2 * 64 * 32 * 3;  // room for two frames
+  MonoDataset limited(list, small);
+  for (size_t i = 0; i < limited.size(); ++i) ASSERT_TRUE(limited.Get(i, 0).ok());
+  EXPECT_EQ(limited.frame_cache().bytes(), 2u * 64 * 32 * 3);
+}
+
 TEST(MonoDatasetTest, UnreadableFrameIsAnError) {
   testing::TempDir dir;
   auto list = RampSamples(dir, 3);
