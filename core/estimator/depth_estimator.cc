@@ -45,8 +45,9 @@ StatusOr<torch::Tensor> DepthEstimator::Preprocess(const std::vector<cv::Mat>& i
     cv::Mat dst(H, W, CV_8UC3, batch[i].data_ptr<uint8_t>());
     const bool shrink = img.cols * img.rows > W * H;
     try {
-      cv::Mat resized;
-      cv::resize(img, resized, cv::Size(W, H), 0, 0, shrink ? cv::INTER_AREA : cv::INTER_CUBIC);
+      cv::Mat resized = img;  // a frame already at the network size goes straight to the batch
+      if (img.cols != W || img.rows != H)
+        cv::resize(img, resized, cv::Size(W, H), 0, 0, shrink ? cv::INTER_AREA : cv::INTER_CUBIC);
       if (order == PixelOrder::kBgr) cv::cvtColor(resized, dst, cv::COLOR_BGR2RGB);
       else resized.copyTo(dst);
     } catch (const cv::Exception& e) {
@@ -58,12 +59,16 @@ StatusOr<torch::Tensor> DepthEstimator::Preprocess(const std::vector<cv::Mat>& i
 
 DepthResult DepthEstimator::Postprocess(const torch::Tensor& disp, int width, int height) const {
   namespace F = torch::nn::functional;
+  c10::InferenceMode guard;
   const Architecture& a = metadata().architecture;
-  auto up = F::interpolate(disp.unsqueeze(0), F::InterpolateFuncOptions()
-                                                  .size(std::vector<int64_t>{height, width})
-                                                  .mode(torch::kBilinear)
-                                                  .align_corners(false))
-                .squeeze(0).squeeze(0).to(torch::kCPU).contiguous();
+  // At the network size the bilinear resize is the identity (to the bit): skipped.
+  auto up = disp.size(-1) == width && disp.size(-2) == height
+                ? disp.reshape({height, width}).to(torch::kCPU).contiguous()
+                : F::interpolate(disp.unsqueeze(0), F::InterpolateFuncOptions()
+                                                        .size(std::vector<int64_t>{height, width})
+                                                        .mode(torch::kBilinear)
+                                                        .align_corners(false))
+                      .squeeze(0).squeeze(0).to(torch::kCPU).contiguous();
   auto depth = (DispToDepth(up, a.min_depth, a.max_depth).depth * metadata().depth_scale).contiguous();
   DepthResult r;
   r.disparity = cv::Mat(height, width, CV_32FC1, up.data_ptr<float>()).clone();

@@ -61,6 +61,10 @@ class DepthEstimator {
 
   // The float32 (B, 3, H, W) RGB [0, 1] model input for `images` (exposed for the batcher).
   StatusOr<torch::Tensor> Preprocess(const std::vector<cv::Mat>& images, PixelOrder order) const;
+  // One (1, h, w) disparity of the model → depth and disparity at width x height (bilinear;
+  // skipped at the network size), with the checkpoint's range and depth scale (exposed for
+  // the batcher's callers). Runs under InferenceMode.
+  DepthResult Postprocess(const torch::Tensor& disp, int width, int height) const;
 
   const DepthModel& model() const { return *model_; }
   int input_width() const { return width_; }
@@ -69,7 +73,6 @@ class DepthEstimator {
 
  private:
   DepthEstimator(std::shared_ptr<const DepthModel> model, DepthEstimatorOptions options);
-  DepthResult Postprocess(const torch::Tensor& disp, int width, int height) const;
 
   std::shared_ptr<const DepthModel> model_;
   DepthEstimatorOptions options_;

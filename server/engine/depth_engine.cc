@@ -4,29 +4,7 @@
 
 #include <cmath>
 
-#include "core/model/disp_to_depth.h"
-
 namespace scat::serve {
-
-DepthResult DisparityToDepthResult(const CheckpointMetadata& metadata, const torch::Tensor& disparity, int width,
-                                   int height) {
-  namespace F = torch::nn::functional;
-  c10::InferenceMode guard;
-  const Architecture& a = metadata.architecture;
-  auto up = F::interpolate(disparity.unsqueeze(0), F::InterpolateFuncOptions()
-                                                       .size(std::vector<int64_t>{height, width})
-                                                       .mode(torch::kBilinear)
-                                                       .align_corners(false))
-                .squeeze(0)
-                .squeeze(0)
-                .to(torch::kCPU)
-                .contiguous();
-  auto depth = (DispToDepth(up, a.min_depth, a.max_depth).depth * metadata.depth_scale).contiguous();
-  DepthResult r;
-  r.disparity = cv::Mat(height, width, CV_32FC1, up.data_ptr<float>()).clone();
-  r.depth = cv::Mat(height, width, CV_32FC1, depth.data_ptr<float>()).clone();
-  return r;
-}
 
 StatusOr<PendingFrame> DepthEngine::Submit(const FrameRequest& request) const {
   auto model = models_->Current();
@@ -54,8 +32,7 @@ StatusOr<FrameResult> DepthEngine::Finish(PendingFrame pending) const {
   ASSIGN_OR_RETURN(BatchOutput out, pending.future.get());
   FrameResult r;
   r.model = pending.job->model;
-  r.depth = DisparityToDepthResult(r.model->estimator->metadata(), out.disparity, pending.out_width,
-                                   pending.out_height);
+  r.depth = r.model->estimator->Postprocess(out.disparity, pending.out_width, pending.out_height);
   r.queue_seconds = out.queue_seconds;
   r.inference_seconds = out.inference_seconds;
   r.batch_size = out.batch_size;

@@ -61,9 +61,4 @@ class DepthEngine {
   Batcher* batcher_;
 };
 
-// Upsamples a (1, H, W) disparity to width x height and converts it to depth with the
-// model's range and depth scale (DepthEstimator's postprocessing).
-DepthResult DisparityToDepthResult(const CheckpointMetadata& metadata, const torch::Tensor& disparity, int width,
-                                   int height);
-
 }  // namespace scat::serve
