@@ -3,8 +3,8 @@
 # it: scat-serve on the default model, wait until ready, send the frames with scat-client,
 # write the depth images, run a short stress test, print the metrics URL, stop cleanly.
 #   scripts/run.sh [IMAGE_OR_DIR] [OUTPUT_DIR]
-# Without an input it uses frame 0 of ../shared's KITTI clip when present, else renders a
-# TinyCity street frame with scat-synth.
+# Without an input it serves three TinyCity street frames rendered by scat-synth and, when
+# ../shared is there, the real KITTI clip's left-camera frames.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,17 +19,26 @@ BIN="$BUILD_DIR/bin"
 OUT=${2:-out/run}
 mkdir -p "$OUT"
 INPUT=${1:-}
+# Without an input: a few TinyCity street frames rendered by scat-synth, and the real KITTI
+# clip's left-camera frames when ../shared is there (read in place).
+SERVE_INPUTS=()
 if [ -z "$INPUT" ]; then
-  KITTI=../shared/data/kitti_raw_clip/2011_09_26/2011_09_26_drive_clip_sync/image_02/data/0000000000.png
-  if [ -f "$KITTI" ]; then
-    INPUT=$KITTI
-  elif [ -x "$BIN/scat-synth" ]; then
-    "$BIN/scat-synth" --output "$OUT/tinycity" --sequences 1 --frames 1 --width 640 --height 192 --seed 1 >/dev/null
-    INPUT=$(find "$OUT/tinycity" -path '*image_02/data/*.png' | sort | head -n1)
-  else
+  if [ -x "$BIN/scat-synth" ]; then
+    [ -d "$OUT/tinycity" ] || "$BIN/scat-synth" --output "$OUT/tinycity" --sequences 1 --frames 3 --width 640 --height 192 \
+      --seed 1 --no-stereo >/dev/null
+    SERVE_INPUTS+=("$(dirname "$(find "$OUT/tinycity" -path '*image_02/data/*.png' | sort | head -n1)")")
+  fi
+  KITTI_DIR=../shared/data/kitti_raw_clip/2011_09_26/2011_09_26_drive_clip_sync/image_02/data
+  [ -d "$KITTI_DIR" ] && SERVE_INPUTS+=("$KITTI_DIR")
+  if [ ${#SERVE_INPUTS[@]} -eq 0 ]; then
     echo "run.sh: give an image or folder: scripts/run.sh IMAGE_OR_DIR [OUTPUT_DIR]" >&2
     exit 2
   fi
+  # The in-process prediction and the stress test use the last folder's first frame (KITTI
+  # frame 0 when the clip is there).
+  INPUT=$(find "${SERVE_INPUTS[-1]}" -maxdepth 1 -type f -name '*.png' | sort | head -n1)
+else
+  SERVE_INPUTS=("$INPUT")
 fi
 
 MODEL=models/default.ckpt
@@ -42,7 +51,10 @@ if [ ! -f "$MODEL" ]; then
 fi
 
 echo "run.sh: model $MODEL"
-"$BIN/scat-inspect" "$MODEL" | head -n 20
+mkdir -p "$OUT"
+"$BIN/scat-inspect" "$MODEL" > "$OUT/model_metadata.json"  # not piped into head: pipefail + SIGPIPE
+head -n 20 "$OUT/model_metadata.json"
+echo "  ... (all of it in $OUT/model_metadata.json)"
 "$BIN/scat-predict" --model "$MODEL" --input "$INPUT" --output "$OUT"
 echo "run.sh: depth for $INPUT written to $OUT (<name>.npy, <name>_depth.png, <name>_color.png)"
 
@@ -61,11 +73,20 @@ for _ in $(seq 120); do
   sleep 1
 done
 "$BIN/scat-client" health --server "127.0.0.1:$PORT"
-"$BIN/scat-client" estimate --server "127.0.0.1:$PORT" --input "$INPUT" --output "$OUT/served" --format png16,npy,color
+i=0
+for input in "${SERVE_INPUTS[@]}"; do
+  i=$((i + 1))
+  "$BIN/scat-client" estimate --server "127.0.0.1:$PORT" --input "$input" --output "$OUT/served/$i" --format png16,npy,color
+  echo "run.sh: served depth for $input written to $OUT/served/$i"
+done
 FRAME=$INPUT
 [ -d "$INPUT" ] && FRAME=$(find "$INPUT" -maxdepth 1 -type f \( -name '*.png' -o -name '*.jpg' \) | sort | head -n1)
 "$BIN/scat-client" stress --server "127.0.0.1:$PORT" --input "$FRAME" --corruptions fog,motion_blur,jpeg_compression --severities 1,5
-echo "run.sh: metrics at http://127.0.0.1:$METRICS_PORT/metrics ($(curl -s "http://127.0.0.1:$METRICS_PORT/metrics" 2>/dev/null | grep -c '^scat_') scat_ series)"
+# Debian's python3 is there (setup.sh installs python3-grpcio); curl may not be.
+SERIES=$(/usr/bin/python3 -c 'import sys, urllib.request
+text = urllib.request.urlopen(sys.argv[1], timeout=10).read().decode()
+print(sum(1 for line in text.splitlines() if line.startswith("scat_")))' "http://127.0.0.1:$METRICS_PORT/metrics")
+echo "run.sh: metrics at http://127.0.0.1:$METRICS_PORT/metrics ($SERIES scat_ samples now)"
 kill -TERM "$SERVE_PID"
 wait "$SERVE_PID"
 trap - EXIT
