@@ -93,6 +93,7 @@ const std::vector<Binding>& Bindings() {
       Bind("scat.generator_lr", &TrainConfig::generator_lr, "Adam learning rate of the generator (gradient ascent)"),
       Bind("output.dir", &TrainConfig::output_dir, "run folder: last.ckpt, best.ckpt, log.jsonl, loss.png, config.yaml"),
       Bind("output.checkpoint_every_steps", &TrainConfig::checkpoint_every_steps, "also write last.ckpt every this many steps; 0 = at epoch ends only"),
+      Bind("output.checkpoint_min_interval_s", &TrainConfig::checkpoint_min_interval_s, "skip an epoch-end last.ckpt written less than this many seconds after the previous one (small data sets end an epoch every few steps); 0 = at every epoch end"),
       Bind("output.log_every_steps", &TrainConfig::log_every_steps, "steps between progress lines and log.jsonl entries"),
       Bind("output.best_metric", &TrainConfig::best_metric, "validation metric that picks best.ckpt: abs_rel sq_rel rmse rmse_log (lower) or a1 a2 a3 (higher)"),
       Bind("output.plot", &TrainConfig::plot, "draw loss.png at the end"),
@@ -292,6 +293,7 @@ Status ValidateConfig(const TrainConfig& c) {
   }
   if (c.num_scales < 1 || c.num_scales > 4) return bad("loss.num_scales must be 1 to 4");
   if (c.time_limit_minutes < 0) return bad("train.time_limit_minutes must be >= 0");
+  if (!(c.checkpoint_min_interval_s >= 0)) return bad("output.checkpoint_min_interval_s must be >= 0");
   if (c.freeze_depth_steps < 0) return bad("train.freeze_depth_steps must be >= 0");
   if (c.frame_cache_mb < 0) return bad("data.frame_cache_mb must be >= 0");
   if (!(c.learning_rate > 0) || c.scheduler_step_epochs < 1) return bad("train.learning_rate must be > 0 and scheduler_step_epochs >= 1");

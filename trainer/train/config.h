@@ -98,6 +98,7 @@ struct TrainConfig {
   // output.*
   std::string output_dir = "runs/train";
   int64_t checkpoint_every_steps = 0;  // 0 = at epoch ends only
+  double checkpoint_min_interval_s = 60;  // epoch-end saves skipped within this long of the last save
   int log_every_steps = 10;
   std::string best_metric = "abs_rel";  // abs_rel sq_rel rmse rmse_log (lower) | a1 a2 a3 (higher)
   bool plot = true;

@@ -254,6 +254,7 @@ Status Trainer::SaveLast() {
   RETURN_IF_ERROR(WriteCheckpoint(Path("last.ckpt"), Snapshot()));
   saved_step_ = global_step_;
   saved_epoch_ = epoch_;
+  saved_at_ = std::chrono::steady_clock::now();
   return Status::Ok();
 }
 
@@ -435,7 +436,10 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
       batch_ = 0;
       mode_->OnEpochEnd();
       RETURN_IF_ERROR(validate());
-      RETURN_IF_ERROR(SaveLast());
+      // On a small data set an epoch is a few steps, and a full training state is hundreds of
+      // MB: at most one epoch-end save per output.checkpoint_min_interval_s.
+      const double since_save = std::chrono::duration<double>(std::chrono::steady_clock::now() - saved_at_).count();
+      if (since_save >= config_.checkpoint_min_interval_s) RETURN_IF_ERROR(SaveLast());
       ++summary.epochs_done;
     }
   }

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -95,6 +96,7 @@ class Trainer {
   int64_t resumed_from_step_ = -1;
   // Position of the last.ckpt on disk (skips rewriting an identical file).
   int64_t saved_step_ = -1, saved_epoch_ = -1;
+  std::chrono::steady_clock::time_point saved_at_ = std::chrono::steady_clock::now();  // last SaveLast (or start)
 };
 
 }  // namespace scat::train
