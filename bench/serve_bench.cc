@@ -435,6 +435,11 @@ int main(int argc, char** argv) {
       pool.probe_frames_paced += ph.probe_frames_paced;
     }
   }
+  if (repeat <= 0) {
+    std::printf("probe phases skipped (--repeat 0)\n");
+    fs::remove_all(tmp);
+    return 0;
+  }
   PrintLoad("pooled c=1, probe off", off.closed);
   PrintLoad("pooled c=1, probe on", on.closed);
   PrintLoad("pooled paced, probe off", off.paced);
