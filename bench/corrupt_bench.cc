@@ -15,9 +15,9 @@
 #include <filesystem>
 #include <thread>
 
-#include "core/util/allocator.h"
 #include "core/corrupt/corruption.h"
 #include "core/io/image.h"
+#include "core/util/allocator.h"
 
 using namespace scat;
 

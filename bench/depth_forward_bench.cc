@@ -13,9 +13,9 @@
 #include <cstdio>
 #include <functional>
 
-#include "core/util/allocator.h"
 #include "core/model/depth_net.h"
 #include "core/model/inference_depth_net.h"
+#include "core/util/allocator.h"
 
 using namespace scat;
 

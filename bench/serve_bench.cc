@@ -41,9 +41,9 @@
 #include <thread>
 #include <vector>
 
-#include "core/util/allocator.h"
 #include "bench/bench_clock.h"
 #include "core/checkpoint/model_checkpoint.h"
+#include "core/util/allocator.h"
 #include "core/util/threads.h"
 #include "scatdepth/v1/depth_service.grpc.pb.h"
 #include "server/depth_server.h"

@@ -18,11 +18,11 @@
 
 #include <thread>
 
-#include "core/util/allocator.h"
 #include "bench/bench_clock.h"
 #include "core/io/depth_png.h"
 #include "core/io/image.h"
 #include "core/synth/renderer.h"
+#include "core/util/allocator.h"
 
 using namespace scat;
 using scat::bench::Clock;

@@ -23,10 +23,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/util/allocator.h"
 #include "bench/bench_clock.h"
 #include "core/kitti/split.h"
 #include "core/synth/dataset_writer.h"
+#include "core/util/allocator.h"
 #include "core/util/threads.h"
 #include "trainer/data/loader.h"
 #include "trainer/train/mode.h"

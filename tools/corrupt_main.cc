@@ -22,10 +22,10 @@
 
 #include <unistd.h>
 
-#include "core/util/allocator.h"
 #include "core/corrupt/corruption.h"
 #include "core/io/file.h"
 #include "core/io/image.h"
+#include "core/util/allocator.h"
 
 namespace fs = std::filesystem;
 using namespace scat;

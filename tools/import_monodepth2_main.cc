@@ -2,8 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "core/util/allocator.h"
 #include "core/checkpoint/monodepth2_import.h"
+#include "core/util/allocator.h"
 
 using namespace scat;
 

@@ -4,8 +4,8 @@
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
-#include "core/util/allocator.h"
 #include "core/checkpoint/model_checkpoint.h"
+#include "core/util/allocator.h"
 
 using namespace scat;
 

@@ -3,8 +3,8 @@
 
 #include <iostream>
 
-#include "core/util/allocator.h"
 #include "core/checkpoint/model_checkpoint.h"
+#include "core/util/allocator.h"
 
 using namespace scat;
 

@@ -11,13 +11,13 @@
 
 #include <filesystem>
 
-#include "core/util/allocator.h"
 #include "core/estimator/depth_estimator.h"
 #include "core/io/colormap.h"
 #include "core/io/depth_png.h"
 #include "core/io/file.h"
 #include "core/io/image.h"
 #include "core/io/npy.h"
+#include "core/util/allocator.h"
 #include "core/util/threads.h"
 
 namespace fs = std::filesystem;

@@ -8,8 +8,8 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "core/util/allocator.h"
 #include "core/synth/dataset_writer.h"
+#include "core/util/allocator.h"
 
 using namespace scat;
 

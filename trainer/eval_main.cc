@@ -21,14 +21,14 @@
 #include <iostream>
 #include <optional>
 
-#include "core/util/allocator.h"
 #include "core/checkpoint/metadata.h"
 #include "core/corrupt/frost_textures.h"
 #include "core/estimator/depth_estimator.h"
 #include "core/io/file.h"
 #include "core/kitti/split.h"
-#include "trainer/eval/evaluation_store.h"
+#include "core/util/allocator.h"
 #include "core/util/threads.h"
+#include "trainer/eval/evaluation_store.h"
 #include "trainer/eval/evaluator.h"
 #include "trainer/eval/ground_truth.h"
 #include "trainer/eval/robustness_eval.h"

@@ -10,10 +10,6 @@
 namespace scat::loss {
 namespace F = torch::nn::functional;
 
-torch::Tensor IdentityErrors(const torch::Tensor& target, const std::vector<torch::Tensor>& sources) {
-  return IdentityErrors(PhotometricTarget(target), sources);
-}
-
 torch::Tensor IdentityErrors(const PhotometricTarget& target, const std::vector<torch::Tensor>& sources) {
   std::vector<torch::Tensor> errors;
   errors.reserve(sources.size());

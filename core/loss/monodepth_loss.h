@@ -15,9 +15,9 @@
 
 #include <torch/types.h>
 
-#include "core/loss/photometric.h"
-
 #include <vector>
+
+#include "core/loss/photometric.h"
 
 namespace scat::loss {
 
@@ -74,7 +74,6 @@ LossOutput MonodepthLoss(const LossInputs& in, const MonodepthLossOptions& optio
 
 // Identity errors of the unwarped sources against the target (B, S, H, W), without noise;
 // shared by loss branches that compare the same clean frames.
-torch::Tensor IdentityErrors(const torch::Tensor& target, const std::vector<torch::Tensor>& sources);
 torch::Tensor IdentityErrors(const PhotometricTarget& target, const std::vector<torch::Tensor>& sources);
 
 }  // namespace scat::loss
