@@ -22,6 +22,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <sstream>
 
 #include "bench/bench_clock.h"
 #include "core/kitti/split.h"
@@ -35,10 +37,45 @@ using namespace scat;
 using namespace scat::train;
 using scat::bench::Clock;
 using scat::bench::CpuSeconds;
+using scat::bench::MinorFaults;
 using scat::bench::Seconds;
 
 namespace {
 double Reference(int w) { return w == 320 ? 2.73 : w == 640 ? 0.95 : 0.0; }
+
+// Inclusive time per (op, input shapes) over every thread, largest first.
+void PrintOpTable(const torch::autograd::profiler::thread_event_lists& lists, int n) {
+  std::map<std::string, std::pair<double, int>> rows;
+  double total = 0;
+  for (const auto& events : lists) {
+    std::vector<const torch::autograd::profiler::LegacyEvent*> stack;
+    for (const auto& e : events) {
+      if (e.kindStr() == "push") {
+        stack.push_back(&e);
+      } else if (e.kindStr() == "pop" && !stack.empty()) {
+        const auto* start = stack.back();
+        stack.pop_back();
+        std::ostringstream key;
+        key << start->name();
+        for (const auto& shape : start->shapes()) {
+          key << " [";
+          for (size_t d = 0; d < shape.size(); ++d) key << (d ? "," : "") << shape[d];
+          key << "]";
+        }
+        const double ms = start->cpuElapsedUs(e) / 1e3;
+        auto& row = rows[key.str()];
+        row.first += ms;
+        row.second += 1;
+        if (stack.empty()) total += ms;
+      }
+    }
+  }
+  std::vector<std::pair<std::string, std::pair<double, int>>> sorted(rows.begin(), rows.end());
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.second.first > b.second.first; });
+  std::printf("op table: %.0f ms at the top level\n", total);
+  for (int i = 0; i < n && i < static_cast<int>(sorted.size()); ++i)
+    std::printf("%9.1f ms %4d  %s\n", sorted[i].second.first, sorted[i].second.second, sorted[i].first.c_str());
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -47,6 +84,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"}, modes = {"baseline"};
   int batch = 4, steps = 6, warmup = 2, threads = 0, workers = 2;
   std::string profile;
+  int op_table = 0;
   app.add_option("--sizes", sizes, "training sizes WxH")->delimiter(',')->capture_default_str();
   app.add_option("--layouts", layouts, "nchw, channels_last")->delimiter(',')->capture_default_str();
   app.add_option("--modes", modes, "training modes (baseline first: the step_x reference)")
@@ -58,11 +96,13 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "intra-op threads (0 = every core)")->capture_default_str();
   app.add_option("--workers", workers, "data-loading threads")->capture_default_str();
   app.add_option("--profile", profile, "write a chrome://tracing JSON of the last timed step of the last case");
+  app.add_option("--op-table", op_table,
+                 "print the N ops with the most time (by name and input shapes) in the last timed step of each case");
   CLI11_PARSE(app, argc, argv);
   ConfigureTorchThreads(threads);
   std::printf("threads %d, batch %d, %d timed steps after %d warm-up\n", torch::get_num_threads(), batch, steps, warmup);
-  std::printf("%-8s %-14s %-9s %9s %8s %6s %6s %6s %6s %7s %9s %9s\n", "size", "layout", "mode", "img/s", "cpu_s", "data", "fwd",
-              "bwd", "optim", "step_x", "vs_nchw", "vs_python");
+  std::printf("%-8s %-14s %-9s %9s %8s %6s %6s %6s %6s %7s %9s %9s %8s\n", "size", "layout", "mode", "img/s", "cpu_s", "data", "fwd",
+              "bwd", "optim", "step_x", "vs_nchw", "vs_python", "faults");
 
   for (const auto& size : sizes) {
     int w = 0, h = 0;
@@ -127,11 +167,13 @@ int main(int argc, char** argv) {
         DataLoader loader(ds, lo);
         loader.StartEpoch(0);
         double wait = 0, fwd = 0, bwd = 0, opt = 0, cpu0 = 0;
+        long faults0 = 0;
         Clock::time_point t0;
         for (int i = 0; i < warmup + steps; ++i) {
           if (i == warmup) {
             t0 = Clock::now();
             cpu0 = CpuSeconds();
+            faults0 = MinorFaults();
             wait = fwd = bwd = opt = 0;
           }
           double wt = 0;
@@ -143,8 +185,11 @@ int main(int argc, char** argv) {
           std::unique_ptr<torch::autograd::profiler::RecordProfile> prof;
           if (!profile.empty() && i == warmup + steps - 1)
             prof = std::make_unique<torch::autograd::profiler::RecordProfile>(profile);
+          const bool table = op_table > 0 && i == warmup + steps - 1;
+          if (table) torch::autograd::profiler::enableProfilerLegacy({torch::profiler::impl::ProfilerState::CPU, true});
           auto st = (*mode)->Step(b->value());
           prof.reset();
+          if (table) PrintOpTable(torch::autograd::profiler::disableProfilerLegacy(), op_table);
           if (!st.ok()) {
             std::fprintf(stderr, "%s\n", st.status().ToString().c_str());
             return 1;
@@ -155,14 +200,15 @@ int main(int argc, char** argv) {
           opt += st->optimizer_s;
         }
         const double wall = Seconds(t0), cpu = CpuSeconds() - cpu0;
+        const double faults = static_cast<double>(MinorFaults() - faults0) / steps;
         const double rate = steps * batch / wall;
         const bool base = mode_name == "baseline";
         if (layout == "nchw" && base) nchw_rate = rate;
         if (base) baseline_rate = rate;
-        std::printf("%-8s %-14s %-9s %9.2f %8.1f %5.0f%% %5.0f%% %5.0f%% %5.0f%% %7.2f %9.2f %9.2f\n", size.c_str(),
+        std::printf("%-8s %-14s %-9s %9.2f %8.1f %5.0f%% %5.0f%% %5.0f%% %5.0f%% %7.2f %9.2f %9.2f %8.0f\n", size.c_str(),
                     layout.c_str(), mode_name.c_str(), rate, cpu, 100 * wait / wall, 100 * fwd / wall, 100 * bwd / wall,
                     100 * opt / wall, baseline_rate > 0 ? baseline_rate / rate : 0.0,
-                    base && nchw_rate > 0 ? rate / nchw_rate : 0.0, base && Reference(w) > 0 ? rate / Reference(w) : 0.0);
+                    base && nchw_rate > 0 ? rate / nchw_rate : 0.0, base && Reference(w) > 0 ? rate / Reference(w) : 0.0, faults);
         std::fflush(stdout);
       }
     }

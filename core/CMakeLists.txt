@@ -11,3 +11,8 @@ target_precompile_headers(scat_core PRIVATE
   <torch/torch.h> <opencv2/core.hpp> <nlohmann/json.hpp> <spdlog/spdlog.h>
   <string> <vector> <memory> <map>)
 scat_apply_conventions(scat_core)
+
+# The fused photometric kernel promises the whole-tensor form's values to the bit: no fused
+# multiply-adds there, whatever -march a user builds with (no-trapping-math only lets the
+# vectoriser select values under a condition; it changes no result).
+set_source_files_properties(loss/photometric_kernel.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")

@@ -19,6 +19,12 @@ torch::Tensor BackprojectDepth(const torch::Tensor& depth, const torch::Tensor& 
 torch::Tensor Project3D(const torch::Tensor& points, const torch::Tensor& K, const torch::Tensor& T,
                         int height, int width);
 
+// The whole-tensor form of Project3D, which runs on any device. Project3D computes the same
+// grid (to the bit: the same matmul, then the same float operations per pixel) in one pass on
+// the CPU, with a hand-written backward, and falls back to this elsewhere.
+torch::Tensor Project3DTensors(const torch::Tensor& points, const torch::Tensor& K, const torch::Tensor& T,
+                               int height, int width);
+
 // grid_sample(source, grid) with border padding and align_corners = true.
 torch::Tensor SampleWithGrid(const torch::Tensor& source, const torch::Tensor& grid);
 

@@ -40,15 +40,36 @@ class Mean3 : public torch::autograd::Function<Mean3> {
 
 torch::Tensor Pool3(const torch::Tensor& t) { return Mean3::apply(t); }
 
+// The fused kernel as an autograd function of the prediction (the target planes are constants).
+class FusedPhotometricError : public torch::autograd::Function<FusedPhotometricError> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& pred,
+                               const torch::Tensor& image, const torch::Tensor& padded, const torch::Tensor& mu,
+                               const torch::Tensor& mu_sq, const torch::Tensor& sigma, double ssim_weight) {
+    const kernel::TargetPlanes t{image, padded, mu, mu_sq, sigma};
+    ctx->save_for_backward({pred, image, padded, mu, mu_sq, sigma});
+    ctx->saved_data["ssim_weight"] = ssim_weight;
+    return kernel::Forward(pred, t, ssim_weight);
+  }
+  static torch::autograd::tensor_list backward(torch::autograd::AutogradContext* ctx, torch::autograd::tensor_list grad) {
+    const auto s = ctx->get_saved_variables();
+    const kernel::TargetPlanes t{s[1], s[2], s[3], s[4], s[5]};
+    auto dx = kernel::Backward(s[0], t, ctx->saved_data["ssim_weight"].toDouble(), grad[0]);
+    return {dx, torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  }
+};
+
 torch::Tensor ReflectPad1(const torch::Tensor& t) {
   return F::pad(t, F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReflect));
 }
 }  // namespace
 
-PhotometricTarget::PhotometricTarget(const torch::Tensor& target) : image_(target), padded_(ReflectPad1(target)) {
-  mu_ = Pool3(padded_);
-  mu_sq_ = mu_ * mu_;
-  sigma_ = Pool3(padded_ * padded_) - mu_sq_;
+PhotometricTarget::PhotometricTarget(const torch::Tensor& target) {
+  planes_.image = target.device().is_cpu() ? target.contiguous() : target;  // the fused kernel reads it whole
+  planes_.padded = ReflectPad1(target);
+  planes_.mu = Pool3(planes_.padded);
+  planes_.mu_sq = planes_.mu * planes_.mu;
+  planes_.sigma = Pool3(planes_.padded * planes_.padded) - planes_.mu_sq;
 }
 
 // The expression order is the original's (every product and sum associated the same way), for
@@ -57,18 +78,28 @@ torch::Tensor SsimError(const torch::Tensor& x_in, const PhotometricTarget& y) {
   auto x = ReflectPad1(x_in);
   auto mu_x = Pool3(x);
   auto sigma_x = Pool3(x * x) - mu_x * mu_x;
-  auto sigma_xy = Pool3(x * y.padded_) - mu_x * y.mu_;
-  auto n = (2 * mu_x * y.mu_ + kC1) * (2 * sigma_xy + kC2);
-  auto d = (mu_x * mu_x + y.mu_sq_ + kC1) * (sigma_x + y.sigma_ + kC2);
+  const auto& t = y.planes();
+  auto sigma_xy = Pool3(x * t.padded) - mu_x * t.mu;
+  auto n = (2 * mu_x * t.mu + kC1) * (2 * sigma_xy + kC2);
+  auto d = (mu_x * mu_x + t.mu_sq + kC1) * (sigma_x + t.sigma + kC2);
   return torch::clamp((1 - n / d) / 2, 0, 1);
 }
 
 torch::Tensor SsimError(const torch::Tensor& x, const torch::Tensor& y) { return SsimError(x, PhotometricTarget(y)); }
 
-torch::Tensor PhotometricError(const torch::Tensor& pred, const PhotometricTarget& target, double ssim_weight) {
+torch::Tensor PhotometricErrorTensors(const torch::Tensor& pred, const PhotometricTarget& target, double ssim_weight) {
   auto l1 = (target.image() - pred).abs().mean(1, /*keepdim=*/true);
   auto ssim = SsimError(pred, target).mean(1, /*keepdim=*/true);
   return ssim_weight * ssim + (1 - ssim_weight) * l1;
+}
+
+torch::Tensor PhotometricError(const torch::Tensor& pred, const PhotometricTarget& target, double ssim_weight) {
+  const auto& t = target.planes();
+  auto x = pred.device().is_cpu() ? pred.contiguous() : pred;  // sources are views into the batch
+  bool fused = kernel::Applies(x, t);
+  for (const auto* p : {&t.image, &t.padded, &t.mu, &t.mu_sq, &t.sigma}) fused = fused && !p->requires_grad();
+  if (!fused) return PhotometricErrorTensors(pred, target, ssim_weight);
+  return FusedPhotometricError::apply(x, t.image, t.padded, t.mu, t.mu_sq, t.sigma, ssim_weight);
 }
 
 torch::Tensor PhotometricError(const torch::Tensor& pred, const torch::Tensor& target, double ssim_weight) {

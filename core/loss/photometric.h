@@ -14,6 +14,8 @@
 
 #include <torch/types.h>
 
+#include "core/loss/photometric_kernel.h"
+
 namespace scat::loss {
 
 // Weight of the SSIM term in PhotometricError (the L1 term gets 1 − this).
@@ -26,11 +28,12 @@ inline constexpr double kSsimWeight = 0.85;
 class PhotometricTarget {
  public:
   explicit PhotometricTarget(const torch::Tensor& target);
-  const torch::Tensor& image() const { return image_; }
+  const torch::Tensor& image() const { return planes_.image; }
+  // The target, padded, and its window mean, squared mean and variance.
+  const kernel::TargetPlanes& planes() const { return planes_; }
 
  private:
-  friend torch::Tensor SsimError(const torch::Tensor& x, const PhotometricTarget& y);
-  torch::Tensor image_, padded_, mu_, mu_sq_, sigma_;
+  kernel::TargetPlanes planes_;
 };
 
 torch::Tensor SsimError(const torch::Tensor& x, const PhotometricTarget& y);
@@ -40,6 +43,11 @@ torch::Tensor PhotometricError(const torch::Tensor& pred, const PhotometricTarge
                                double ssim_weight = kSsimWeight);
 torch::Tensor PhotometricError(const torch::Tensor& pred, const torch::Tensor& target,
                                double ssim_weight = kSsimWeight);
+// The whole-tensor form of PhotometricError, which runs on any device. PhotometricError uses
+// the fused CPU kernel (photometric_kernel.h: the same values to the bit, one pass) for
+// contiguous float32 CPU tensors and a target that needs no gradient, and this otherwise.
+torch::Tensor PhotometricErrorTensors(const torch::Tensor& pred, const PhotometricTarget& target,
+                                      double ssim_weight = kSsimWeight);
 
 // `disp` (B, 1, H, W), `image` (B, C, H, W) at the same size. Returns a scalar.
 torch::Tensor EdgeAwareSmoothness(const torch::Tensor& disp, const torch::Tensor& image);

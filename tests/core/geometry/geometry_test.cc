@@ -99,5 +99,32 @@ TEST(WarpTest, GradientsReachDepthAndPose) {
   EXPECT_GT(aa.grad().abs().sum().item<float>(), 0.f);
 }
 
+TEST(WarpTest, FusedProjectionHasTheSameGridBitsAndGradientsAsTheTensorForm) {
+  const int H = 13, W = 21, B = 2;
+  torch::manual_seed(3);
+  auto K = IntrinsicsMatrix({}, W, H).unsqueeze(0).expand({B, 4, 4}).contiguous();
+  auto depth = torch::rand({B, 1, H, W}) * 5 + 2;
+  auto aa = torch::randn({B, 1, 3}) * 0.05;
+  auto t = torch::randn({B, 1, 3}) * 0.2;
+  auto run = [&](bool fused) {
+    auto d = depth.clone().requires_grad_(true);
+    auto a = aa.clone().requires_grad_(true), tr = t.clone().requires_grad_(true);
+    auto points = BackprojectDepth(d, torch::inverse(K));
+    auto T = TransformFromParameters(a, tr, false);
+    auto grid = fused ? Project3D(points, K, T, H, W) : Project3DTensors(points, K, T, H, W);
+    auto w = torch::linspace(-1, 1, grid.numel()).view(grid.sizes());
+    (grid * w).sum().backward();
+    return std::vector<torch::Tensor>{grid.detach(), d.grad(), a.grad(), tr.grad()};
+  };
+  auto fused = run(true), tensors = run(false);
+  ASSERT_EQ(fused[0].sizes(), (std::vector<int64_t>{B, H, W, 2}));
+  EXPECT_EQ((fused[0] - tensors[0]).abs().max().item<double>(), 0.0);
+  for (int i = 1; i < 4; ++i) {
+    const double scale = tensors[i].abs().max().item<double>();
+    ASSERT_GT(scale, 0) << i;
+    EXPECT_LT((fused[i] - tensors[i]).abs().max().item<double>(), 1e-4 * scale) << "gradient " << i;
+  }
+}
+
 }  // namespace
 }  // namespace scat

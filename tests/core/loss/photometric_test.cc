@@ -45,6 +45,35 @@ TEST(SsimErrorTest, SameBitsAndGradientsAsThePlainAvgPoolForm) {
   }
 }
 
+TEST(PhotometricErrorTest, FusedKernelHasTheSameBitsAndGradientsAsTheTensorForm) {
+  // Odd sizes, two images, a patch where prediction and target agree exactly (L1 sign 0 and
+  // SSIM error 0 at the clamp's lower end), and a weight other than the default.
+  auto x = Noise(23, 37, 8).repeat({2, 1, 1, 1});
+  auto y = Noise(23, 37, 9).repeat({2, 1, 1, 1}) * 0.9 + 0.05;
+  using torch::indexing::Slice;
+  y.index_put_({Slice(), Slice(), Slice(4, 12), Slice(5, 15)}, x.index({Slice(), Slice(), Slice(4, 12), Slice(5, 15)}));
+  const PhotometricTarget target(y);
+  for (double weight : {kSsimWeight, 0.3}) {
+    auto xf = x.clone().requires_grad_(true), xt = x.clone().requires_grad_(true);
+    auto fused = PhotometricError(xf, target, weight);
+    auto tensors = PhotometricErrorTensors(xt, target, weight);
+    ASSERT_EQ(fused.sizes(), (std::vector<int64_t>{2, 1, 23, 37}));
+    EXPECT_EQ((fused - tensors).abs().max().item<double>(), 0.0) << "weight " << weight;
+    EXPECT_GT(fused.max().item<double>(), 0.05);
+    auto w = Noise(23, 37, 10).select(1, 0).unsqueeze(1).repeat({2, 1, 1, 1});
+    (fused * w).sum().backward();
+    (tensors * w).sum().backward();
+    const double scale = xt.grad().abs().max().item<double>();
+    ASSERT_GT(scale, 0);
+    EXPECT_LT((xf.grad() - xt.grad()).abs().max().item<double>(), 1e-5 * scale) << "weight " << weight;
+  }
+  // Views (the trainer's frames are slices of the batch) give the same values.
+  auto xs = x.transpose(2, 3).contiguous().transpose(2, 3);
+  auto batch = torch::stack({y, x}, 1);
+  const PhotometricTarget view_target(batch.select(1, 0));
+  EXPECT_EQ((PhotometricError(xs, view_target) - PhotometricErrorTensors(x, target)).abs().max().item<double>(), 0.0);
+}
+
 TEST(SsimErrorTest, IdenticalImagesHaveZeroError) {
   auto x = Noise(16, 20, 1);
   EXPECT_LT(SsimError(x, x).abs().max().item<double>(), 1e-6);
