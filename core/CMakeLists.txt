@@ -15,4 +15,4 @@ scat_apply_conventions(scat_core)
 # The fused photometric kernel promises the whole-tensor form's values to the bit: no fused
 # multiply-adds there, whatever -march a user builds with (no-trapping-math only lets the
 # vectoriser select values under a condition; it changes no result).
-set_source_files_properties(loss/photometric_kernel.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
+set_source_files_properties(loss/photometric_kernel.cc model/max_pool.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")

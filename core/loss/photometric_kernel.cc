@@ -8,9 +8,7 @@
 #include <cstring>
 #include <vector>
 
-// The loops below are inlined into an AVX2 build and a baseline build of the same code, picked
-// at run time (GCC 12 does not vectorise target_clones functions).
-#define SCAT_INLINE inline __attribute__((always_inline))
+#include "core/util/cpu_dispatch.h"
 
 namespace scat::loss::kernel {
 namespace {
@@ -26,7 +24,7 @@ inline int64_t Reflect(int64_t k, int64_t n) {
 }
 
 // Row k (0 ≤ k ≤ h + 1) of the reflection-padded plane: w + 2 values.
-SCAT_INLINE void PaddedRow(const float* plane, int64_t h, int64_t w, int64_t k, float* out) {
+SCAT_ALWAYS_INLINE void PaddedRow(const float* plane, int64_t h, int64_t w, int64_t k, float* out) {
   const float* src = plane + Reflect(k, h) * w;
   out[0] = src[1];
   std::memcpy(out + 1, src, static_cast<size_t>(w) * sizeof(float));
@@ -34,7 +32,7 @@ SCAT_INLINE void PaddedRow(const float* plane, int64_t h, int64_t w, int64_t k, 
 }
 
 // One output row of the 3x3 window mean of padded rows r0..r2, in avg_pool2d's order.
-SCAT_INLINE void WindowMeanRow(const float* r0, const float* r1, const float* r2, int64_t w, float* out) {
+SCAT_ALWAYS_INLINE void WindowMeanRow(const float* r0, const float* r1, const float* r2, int64_t w, float* out) {
   for (int64_t j = 0; j < w; ++j) {
     float s = r0[j];
     s += r0[j + 1];
@@ -50,14 +48,14 @@ SCAT_INLINE void WindowMeanRow(const float* r0, const float* r1, const float* r2
 }
 
 // out[l] = r[l] + r[l + n] + r[l + 2n] for l < n: sums down three rows of n.
-SCAT_INLINE void ColumnSums(const float* __restrict r, int64_t n, float* __restrict out) {
+SCAT_ALWAYS_INLINE void ColumnSums(const float* __restrict r, int64_t n, float* __restrict out) {
   const float* r1 = r + n;
   const float* r2 = r + 2 * n;
   for (int64_t l = 0; l < n; ++l) out[l] = r[l] + r1[l] + r2[l];
 }
 
 // For one output row: dL/d(window mean of x, of x², of xy) from dL/d(SSIM error) = g · scale.
-SCAT_INLINE void WindowMeanGradients(const float* __restrict mu, const float* __restrict exx,
+SCAT_ALWAYS_INLINE void WindowMeanGradients(const float* __restrict mu, const float* __restrict exx,
                                      const float* __restrict exy, const float* __restrict ymu,
                                      const float* __restrict ymu_sq, const float* __restrict ysig,
                                      const float* __restrict g, float scale, int64_t w, float* __restrict ga,
@@ -95,7 +93,7 @@ struct RowStats {
   float* exx(int64_t w) { return mu(w) + w; }
   float* exy(int64_t w) { return mu(w) + 2 * w; }
 
-  SCAT_INLINE void Compute(const float* x_plane, const float* y_padded, int64_t h, int64_t w, int64_t i) {
+  SCAT_ALWAYS_INLINE void Compute(const float* x_plane, const float* y_padded, int64_t h, int64_t w, int64_t i) {
     for (int t = 0; t < 3; ++t) {
       float* xr = x(t, w);
       PaddedRow(x_plane, h, w, i + t, xr);
@@ -144,7 +142,7 @@ Job MakeJob(const torch::Tensor& x, const TargetPlanes& y, double ssim_weight, t
 }
 
 // Output rows [begin, end) of all images (row r = image r / H, row r % H).
-SCAT_INLINE void ForwardRowsImpl(const Job& job, int64_t begin, int64_t end) {
+SCAT_ALWAYS_INLINE void ForwardRowsImpl(const Job& job, int64_t begin, int64_t end) {
   const Shape& s = job.s;
   const float ws = static_cast<float>(job.ssim_weight), wl = static_cast<float>(1 - job.ssim_weight);
   const float channels = static_cast<float>(s.c);
@@ -188,7 +186,7 @@ SCAT_INLINE void ForwardRowsImpl(const Job& job, int64_t begin, int64_t end) {
 }
 
 // Planes [begin, end) (plane p = image p / C, channel p % C) of dL/dx.
-SCAT_INLINE void BackwardPlanesImpl(const Job& job, int64_t begin, int64_t end) {
+SCAT_ALWAYS_INLINE void BackwardPlanesImpl(const Job& job, int64_t begin, int64_t end) {
   const Shape& s = job.s;
   const float gs_scale = static_cast<float>(job.ssim_weight / s.c);
   const float gl_scale = static_cast<float>((1 - job.ssim_weight) / s.c);
@@ -260,28 +258,16 @@ SCAT_INLINE void BackwardPlanesImpl(const Job& job, int64_t begin, int64_t end) 
   }
 }
 
-#if defined(__GNUC__) && defined(__x86_64__)
-__attribute__((target("avx2"))) void ForwardRowsAvx2(const Job& job, int64_t b, int64_t e) { ForwardRowsImpl(job, b, e); }
-__attribute__((target("avx2"))) void BackwardPlanesAvx2(const Job& job, int64_t b, int64_t e) {
-  BackwardPlanesImpl(job, b, e);
-}
-bool HasAvx2() {
-  static const bool kHas = __builtin_cpu_supports("avx2");
-  return kHas;
-}
-#else
-void ForwardRowsAvx2(const Job& job, int64_t b, int64_t e) { ForwardRowsImpl(job, b, e); }
-void BackwardPlanesAvx2(const Job& job, int64_t b, int64_t e) { BackwardPlanesImpl(job, b, e); }
-bool HasAvx2() { return false; }
-#endif
+SCAT_AVX2 void ForwardRowsAvx2(const Job& job, int64_t b, int64_t e) { ForwardRowsImpl(job, b, e); }
+SCAT_AVX2 void BackwardPlanesAvx2(const Job& job, int64_t b, int64_t e) { BackwardPlanesImpl(job, b, e); }
 
 void ForwardRows(const Job& job, int64_t b, int64_t e) {
-  if (HasAvx2()) return ForwardRowsAvx2(job, b, e);
+  if (CpuHasAvx2()) return ForwardRowsAvx2(job, b, e);
   ForwardRowsImpl(job, b, e);
 }
 
 void BackwardPlanes(const Job& job, int64_t b, int64_t e) {
-  if (HasAvx2()) return BackwardPlanesAvx2(job, b, e);
+  if (CpuHasAvx2()) return BackwardPlanesAvx2(job, b, e);
   BackwardPlanesImpl(job, b, e);
 }
 

@@ -1,5 +1,7 @@
 #include "core/model/resnet_encoder.h"
 
+#include "core/model/max_pool.h"
+
 #include <stdexcept>
 
 namespace scat {
@@ -100,7 +102,7 @@ std::vector<torch::Tensor> ResnetEncoderImpl::forward(const torch::Tensor& input
   auto x = (input - 0.45) / 0.225;
   x = torch::relu(encoder->bn1(encoder->conv1(x)));
   f.push_back(x);
-  x = torch::max_pool2d(x, 3, 2, 1);
+  x = MaxPool3x3Stride2(x);
   f.push_back(encoder->layer1->forward(x));
   f.push_back(encoder->layer2->forward(f.back()));
   f.push_back(encoder->layer3->forward(f.back()));
