@@ -134,6 +134,23 @@ class ProjectToGrid : public torch::autograd::Function<ProjectToGrid> {
   }
 };
 
+// P = (K · T)[:, :3] (B, 3, 4).
+torch::Tensor ProjectionMatrix(const torch::Tensor& points, const torch::Tensor& K, const torch::Tensor& T) {
+  return torch::matmul(Batched(K.to(points.options()), points.size(0)), T).slice(1, 0, 3);
+}
+
+// The whole-tensor form: cam = P · points, pix = xy / (z + 1e-7), normalised to [−1, 1].
+torch::Tensor GridFromProjection(const torch::Tensor& P, const torch::Tensor& points, int height, int width) {
+  const int64_t B = points.size(0);
+  auto cam = torch::matmul(P, points);  // (B, 3, HW)
+  auto pix = cam.slice(1, 0, 2) / (cam.slice(1, 2, 3) + 1e-7);
+  pix = pix.view({B, 2, height, width}).permute({0, 2, 3, 1});
+  // Divide (not multiply by the reciprocal), as the reference does: the grid is what the
+  // photometric error is most sensitive to.
+  auto extent = torch::tensor({static_cast<double>(width - 1), static_cast<double>(height - 1)}, points.options());
+  return (pix / extent - 0.5) * 2;
+}
+
 bool FusedProjectionApplies(const torch::Tensor& P, const torch::Tensor& points) {
   return points.device().is_cpu() && points.scalar_type() == torch::kFloat && P.scalar_type() == torch::kFloat &&
          P.device().is_cpu() && points.dim() == 3 && points.size(1) == 4 && P.dim() == 3;
@@ -154,23 +171,14 @@ torch::Tensor BackprojectDepth(const torch::Tensor& depth, const torch::Tensor& 
 
 torch::Tensor Project3D(const torch::Tensor& points, const torch::Tensor& K, const torch::Tensor& T,
                         int height, int width) {
-  const int64_t B = points.size(0);
-  auto P = torch::matmul(Batched(K.to(points.options()), B), T).slice(1, 0, 3);
+  auto P = ProjectionMatrix(points, K, T);
   if (FusedProjectionApplies(P, points)) return ProjectToGrid::apply(P, points, height, width);
-  return Project3DTensors(points, K, T, height, width);
+  return GridFromProjection(P, points, height, width);
 }
 
 torch::Tensor Project3DTensors(const torch::Tensor& points, const torch::Tensor& K, const torch::Tensor& T,
                                int height, int width) {
-  const int64_t B = points.size(0);
-  auto P = torch::matmul(Batched(K.to(points.options()), B), T).slice(1, 0, 3);
-  auto cam = torch::matmul(P, points);  // (B, 3, HW)
-  auto pix = cam.slice(1, 0, 2) / (cam.slice(1, 2, 3) + 1e-7);
-  pix = pix.view({B, 2, height, width}).permute({0, 2, 3, 1});
-  // Divide (not multiply by the reciprocal), as the reference does: the grid is what the
-  // photometric error is most sensitive to.
-  auto extent = torch::tensor({static_cast<double>(width - 1), static_cast<double>(height - 1)}, points.options());
-  return (pix / extent - 0.5) * 2;
+  return GridFromProjection(ProjectionMatrix(points, K, T), points, height, width);
 }
 
 torch::Tensor SampleWithGrid(const torch::Tensor& source, const torch::Tensor& grid) {

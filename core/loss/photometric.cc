@@ -96,9 +96,7 @@ torch::Tensor PhotometricErrorTensors(const torch::Tensor& pred, const Photometr
 torch::Tensor PhotometricError(const torch::Tensor& pred, const PhotometricTarget& target, double ssim_weight) {
   const auto& t = target.planes();
   auto x = pred.device().is_cpu() ? pred.contiguous() : pred;  // sources are views into the batch
-  bool fused = kernel::Applies(x, t);
-  for (const auto* p : {&t.image, &t.padded, &t.mu, &t.mu_sq, &t.sigma}) fused = fused && !p->requires_grad();
-  if (!fused) return PhotometricErrorTensors(pred, target, ssim_weight);
+  if (!kernel::Applies(x, t)) return PhotometricErrorTensors(pred, target, ssim_weight);
   return FusedPhotometricError::apply(x, t.image, t.padded, t.mu, t.mu_sq, t.sigma, ssim_weight);
 }
 

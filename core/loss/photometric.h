@@ -45,7 +45,8 @@ torch::Tensor PhotometricError(const torch::Tensor& pred, const torch::Tensor& t
                                double ssim_weight = kSsimWeight);
 // The whole-tensor form of PhotometricError, which runs on any device. PhotometricError uses
 // the fused CPU kernel (photometric_kernel.h: the same values to the bit, one pass) for
-// contiguous float32 CPU tensors and a target that needs no gradient, and this otherwise.
+// float32 CPU tensors (views are copied to contiguous first) and a target that needs no
+// gradient, and this otherwise.
 torch::Tensor PhotometricErrorTensors(const torch::Tensor& pred, const PhotometricTarget& target,
                                       double ssim_weight = kSsimWeight);
 

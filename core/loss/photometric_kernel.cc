@@ -274,9 +274,12 @@ void BackwardPlanes(const Job& job, int64_t b, int64_t e) {
 }  // namespace
 
 bool Applies(const torch::Tensor& x, const TargetPlanes& y) {
+  // The backward gives dL/dx only: a target that needs a gradient takes the tensor form.
   auto ok = [&](const torch::Tensor& t) {
     return t.defined() && t.device().is_cpu() && t.scalar_type() == torch::kFloat && t.is_contiguous() && t.dim() == 4;
   };
+  for (const auto* t : {&y.image, &y.padded, &y.mu, &y.mu_sq, &y.sigma})
+    if (t->defined() && t->requires_grad()) return false;
   if (!ok(x) || !ok(y.image) || !ok(y.padded) || !ok(y.mu) || !ok(y.mu_sq) || !ok(y.sigma)) return false;
   if (x.sizes() != y.image.sizes() || y.mu.sizes() != x.sizes() || y.mu_sq.sizes() != x.sizes() ||
       y.sigma.sizes() != x.sizes())

@@ -25,7 +25,8 @@ struct TargetPlanes {
   torch::Tensor image, padded, mu, mu_sq, sigma;
 };
 
-// Whether the fused kernel takes these tensors (else the whole-tensor form runs).
+// Whether the fused kernel takes these tensors (else the whole-tensor form runs): float32,
+// contiguous, CPU, matching shapes, and no target plane that requires a gradient.
 bool Applies(const torch::Tensor& x, const TargetPlanes& y);
 
 // E (N, 1, H, W).

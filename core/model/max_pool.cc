@@ -16,15 +16,12 @@ struct Pool {
   int64_t planes, h, w, oh, ow;
 };
 
-// Input row r (−1 ≤ r ≤ h) as w + 2 values with −inf at both ends; rows outside are all −inf.
+// Input row r (0 ≤ r < h) as w + 2 values with −inf at both ends (rows outside the image are
+// skipped by the caller: they hold no candidate).
 SCAT_ALWAYS_INLINE void PaddedRow(const float* plane, const Pool& p, int64_t r, float* out) {
   constexpr float kLow = -std::numeric_limits<float>::infinity();
   out[0] = kLow;
   out[p.w + 1] = kLow;
-  if (r < 0 || r >= p.h) {
-    for (int64_t c = 1; c <= p.w; ++c) out[c] = kLow;
-    return;
-  }
   const float* src = plane + r * p.w;
   for (int64_t c = 0; c < p.w; ++c) out[c + 1] = src[c];
 }
