@@ -85,6 +85,10 @@ StatusOr<Sample> MonoDataset::Get(size_t index, int64_t epoch) const {
   NormalizedIntrinsics n = ref.intrinsics;
   if (draw.flip) n.cx = 1.0 - n.cx;
   out.K = IntrinsicsMatrix(n, options_.width, options_.height);
+  if (ref.stereo_tx != 0) {
+    out.stereo_T = torch::eye(4);
+    out.stereo_T[0][3] = static_cast<float>(draw.flip ? -ref.stereo_tx : ref.stereo_tx);
+  }
   if (options_.load_depth_gt) {
     if (ref.depth_gt.empty()) return FailedPreconditionError("sample '" + ref.label + "' has no depth ground truth path");
     ASSIGN_OR_RETURN(cv::Mat gt, ReadDepthPng(ref.depth_gt));
@@ -109,6 +113,14 @@ StatusOr<Batch> Collate(const std::vector<Sample>& samples) {
   b.frames_aug = torch::stack(aug);
   b.K = torch::stack(K);
   b.inv_K = torch::inverse(b.K);
+  if (samples[0].stereo_T.defined()) {
+    std::vector<torch::Tensor> T;
+    for (const auto& x : samples) {
+      if (!x.stereo_T.defined()) return InvalidArgumentError("some samples of the batch have a stereo frame, some not");
+      T.push_back(x.stereo_T);
+    }
+    b.stereo_T = torch::stack(T);
+  }
   if (samples[0].depth_gt.defined()) {
     std::vector<torch::Tensor> gt;
     for (const auto& x : samples) {
@@ -132,6 +144,7 @@ Batch Batch::To(const torch::Device& device) const {
   b.K = K.to(device, true);
   b.inv_K = inv_K.to(device, true);
   if (depth_gt.defined()) b.depth_gt = depth_gt.to(device, true);
+  if (stereo_T.defined()) b.stereo_T = stereo_T.to(device, true);
   for (const auto& t : target_pyramid) b.target_pyramid.push_back(t.to(device, true));
   return b;
 }

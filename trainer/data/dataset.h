@@ -66,6 +66,9 @@ struct Sample {
   std::vector<torch::Tensor> target_pyramid;  // (3, H/2^s, W/2^s), s = 0..num_scales−1
   torch::Tensor K;           // (4, 4) at H x W, after any flip
   torch::Tensor depth_gt;    // (1, H, W) metres, 0 = none (nearest resize, flipped); load_depth_gt only
+  // (4, 4) target → stereo partner, translation x = SampleRef::stereo_tx (negated by a flip,
+  // which swaps the cameras' sides); undefined without the stereo frame.
+  torch::Tensor stereo_T;
 };
 
 struct Batch {
@@ -73,6 +76,7 @@ struct Batch {
   std::vector<torch::Tensor> target_pyramid;  // (B, 3, H/2^s, W/2^s)
   torch::Tensor K, inv_K;                     // (B, 4, 4)
   torch::Tensor depth_gt;                     // (B, 1, H, W) when the samples have it
+  torch::Tensor stereo_T;                     // (B, 4, 4) when the samples have a stereo frame
   int64_t size() const { return frames.size(0); }
   // A copy on `device` (non-blocking where the backend allows).
   Batch To(const torch::Device& device) const;

@@ -31,7 +31,7 @@ bool Exists(const std::string& p) {
 }  // namespace
 
 StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kitti::SplitEntry>& entries,
-                                  const std::vector<int>& frame_ids) {
+                                  const std::vector<int>& frame_ids, double stereo_baseline) {
   RETURN_IF_ERROR(CheckFrameIds(frame_ids));
   std::map<std::pair<std::string, int>, NormalizedIntrinsics> intrinsics;  // (date, camera)
   SampleList out;
@@ -55,7 +55,10 @@ StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kit
     s.depth_gt = kitti::DepthGtPath(root, e.folder, e.frame, e.side);
     bool complete = true;
     for (int id : frame_ids) {
-      std::string path = kitti::ImagePath(root, e.folder, e.frame + id, e.side);
+      const bool stereo = id == kStereoFrameId;
+      if (stereo) s.stereo_tx = e.side == 'l' ? -stereo_baseline : stereo_baseline;
+      std::string path = stereo ? kitti::ImagePath(root, e.folder, e.frame, e.side == 'l' ? 'r' : 'l')
+                                : kitti::ImagePath(root, e.folder, e.frame + id, e.side);
       if (!Exists(path)) {
         if (id == 0) return NotFoundError("target frame of '" + s.label + "' not found: " + path);
         complete = false;
@@ -93,6 +96,9 @@ StatusOr<NormalizedIntrinsics> ReadVideoIntrinsics(const std::string& path) {
 StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::string& intrinsics_path,
                                         const std::vector<int>& frame_ids) {
   RETURN_IF_ERROR(CheckFrameIds(frame_ids));
+  for (int id : frame_ids) {
+    if (id == kStereoFrameId) return InvalidArgumentError("a video folder has one camera: no stereo frame 's'");
+  }
   ASSIGN_OR_RETURN(auto intrinsics, ReadVideoIntrinsics(intrinsics_path));
   std::vector<std::string> files;
   std::error_code ec;

@@ -12,6 +12,7 @@
 // Thread-safety: pure functions (they read the file system).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct SampleRef {
   // whether or not the file exists; empty for a video folder. Read only by supervised
   // training (DatasetOptions::load_depth_gt).
   std::string depth_gt;
+  // With the stereo frame (kStereoFrameId): x of the target camera → other camera translation
+  // before any flip (−baseline for a left target, +baseline for a right one). Default: 0.
+  double stereo_tx = 0;
 };
 
 struct SampleList {
@@ -43,10 +47,22 @@ struct SampleList {
 // Monodepth2 frame ids [0, −1, +1]; the first must be 0.
 std::vector<int> DefaultFrameIds();
 
+// The frame id of the stereo partner (Monodepth2's "s"): the other camera's image of the
+// target's time step, related to the target by a fixed translation along x (no pose network).
+// KITTI layout only.
+constexpr int kStereoFrameId = std::numeric_limits<int>::max();
+
+// Monodepth2's stereo transform: the baseline in the network's depth units. Its 0.1 for
+// KITTI's 0.54 m makes one unit 5.4 m (Monodepth2's STEREO_SCALE_FACTOR).
+constexpr double kDefaultStereoBaseline = 0.1;
+
 // INVALID_ARGUMENT when frame_ids is empty or does not start with 0, NOT_FOUND when a
-// calibration file or a target frame is missing (naming it).
+// calibration file or a target frame is missing (naming it). With kStereoFrameId in
+// frame_ids, the other camera's frame of the same time is a source (missing: skipped and
+// counted, like a missing neighbour) with SampleRef::stereo_tx = ∓stereo_baseline.
 StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kitti::SplitEntry>& entries,
-                                  const std::vector<int>& frame_ids);
+                                  const std::vector<int>& frame_ids,
+                                  double stereo_baseline = kDefaultStereoBaseline);
 
 // Intrinsics file of a video folder: one line `fx fy cx cy width height` in pixels of the
 // frames as stored (blank lines and lines starting with '#' ignored). INVALID_ARGUMENT
@@ -54,7 +70,7 @@ StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kit
 StatusOr<NormalizedIntrinsics> ReadVideoIntrinsics(const std::string& path);
 
 // Every frame of `folder` (PNG/JPEG, sorted by name) whose neighbours exist. NOT_FOUND when
-// the folder has no images.
+// the folder has no images, INVALID_ARGUMENT for kStereoFrameId (one camera).
 StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::string& intrinsics_path,
                                         const std::vector<int>& frame_ids);
 

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <functional>
@@ -11,6 +12,7 @@
 
 #include "core/io/file.h"
 #include "trainer/adversarial/perturbation.h"
+#include "trainer/data/samples.h"
 
 namespace scat::train {
 namespace {
@@ -38,7 +40,10 @@ const std::vector<Binding>& Bindings() {
       Bind("data.val_max_images", &TrainConfig::val_max_images, "validate on at most this many images; 0 = all"),
       Bind("data.frame_cache_mb", &TrainConfig::frame_cache_mb, "memory for decoded, resized training frames, MiB (0 = decode every time)"),
       Bind("data.video_intrinsics", &TrainConfig::video_intrinsics, "video source: file with 'fx fy cx cy width height'; empty = <root>/intrinsics.txt"),
-      Bind("data.frame_ids", &TrainConfig::frame_ids, "target and source frame offsets, target first"),
+      Bind("data.frame_ids", &TrainConfig::frame_ids,
+           "target and source frame offsets, target first; 's' adds the other camera's frame (stereo, KITTI layout)"),
+      Bind("data.stereo_baseline", &TrainConfig::stereo_baseline,
+           "frame 's': camera baseline in depth units (Monodepth2's 0.1 for KITTI's 0.54 m: a unit is 5.4 m)"),
       Bind("model.num_layers", &TrainConfig::num_layers, "ResNet depth of both encoders: 18 | 34 | 50"),
       Bind("model.kappa", &TrainConfig::kappa, "skip-connection scale kappa of the depth decoder (1 = standard UNet)"),
       Bind("model.kappa_form", &TrainConfig::kappa_form, "constant (kappa on every skip) | per_level (kappa^(level-1))"),
@@ -301,6 +306,7 @@ Status ValidateConfig(const TrainConfig& c) {
   static const std::set<std::string> metrics = {"abs_rel", "sq_rel", "rmse", "rmse_log", "a1", "a2", "a3"};
   if (!metrics.count(c.best_metric)) return bad("output.best_metric '" + c.best_metric + "' is not a depth metric");
   RETURN_IF_ERROR(ParseFrameIds(c.frame_ids).status());
+  if (!(c.stereo_baseline > 0)) return bad("data.stereo_baseline must be > 0");
   return Status::Ok();
 }
 
@@ -395,9 +401,16 @@ StatusOr<std::vector<int>> ParseFrameIds(const std::string& text) {
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
+    if (item == "s") {
+      if (std::find(ids.begin(), ids.end(), kStereoFrameId) != ids.end()) {
+        return InvalidArgumentError("data.frame_ids names the stereo frame 's' twice");
+      }
+      ids.push_back(kStereoFrameId);
+      continue;
+    }
     char* end = nullptr;
     long v = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || *end != '\0') return InvalidArgumentError("data.frame_ids: '" + item + "' is not an integer");
+    if (item.empty() || *end != '\0') return InvalidArgumentError("data.frame_ids: '" + item + "' is not an integer or 's'");
     ids.push_back(static_cast<int>(v));
   }
   if (ids.size() < 2 || ids[0] != 0) {

@@ -29,7 +29,8 @@ struct TrainConfig {
   int val_max_images = 0;            // 0 = all
   int64_t frame_cache_mb = 1024;     // decoded, resized training frames kept in memory; 0 = off
   std::string video_intrinsics;     // video source: intrinsics file (default <root>/intrinsics.txt)
-  std::string frame_ids = "0,-1,1";
+  std::string frame_ids = "0,-1,1";  // integers, and "s" for the stereo frame
+  double stereo_baseline = 0.1;       // kDefaultStereoBaseline
 
   // model.*
   int num_layers = 18;
@@ -145,7 +146,7 @@ double EffectiveKappa(const TrainConfig& config);
 // "ramp_steps", "adversarial_weight", "generator"}.
 nlohmann::json AdversarialSummary(const TrainConfig& config);
 
-// The parsed frame ids ("0,-1,1" → {0, −1, 1}).
+// The parsed frame ids ("0,-1,1" → {0, −1, 1}; "s" → kStereoFrameId, at most once).
 StatusOr<std::vector<int>> ParseFrameIds(const std::string& text);
 
 }  // namespace scat::train

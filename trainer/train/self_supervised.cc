@@ -18,11 +18,16 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
   in.K = batch.K;
   in.inv_K = batch.inv_K;
   for (size_t i = 1; i < frame_ids.size(); ++i) {
+    in.sources.push_back(batch.frames.select(1, static_cast<int64_t>(i)));
+    if (frame_ids[i] == kStereoFrameId) {  // fixed stereo transform, no pose network
+      TORCH_CHECK(batch.stereo_T.defined(), "the stereo frame needs Batch::stereo_T");
+      out.transforms.push_back(batch.stereo_T);
+      continue;
+    }
     auto source_in = inputs.select(1, static_cast<int64_t>(i)).contiguous(format);
     const bool earlier = frame_ids[i] < 0;
     auto p = earlier ? pose->forward(source_in, target_in) : pose->forward(target_in, source_in);
     out.transforms.push_back(TransformFromParameters(p.axisangle, p.translation, /*invert=*/earlier));
-    in.sources.push_back(batch.frames.select(1, static_cast<int64_t>(i)));
   }
   in.transforms = out.transforms;
   in.disparities = out.disparities;

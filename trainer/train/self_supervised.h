@@ -1,7 +1,8 @@
 // The self-supervised forward pass every training mode shares:
 //
 //   disparities = DepthNet(inputs[:, 0]);  for each source i (frame id o):
-//   pose from [inputs_o, inputs_0] when o < 0 (inverted transform) else [inputs_0, inputs_o];
+//   pose from [inputs_o, inputs_0] when o < 0 (inverted transform) else [inputs_0, inputs_o],
+//   or Batch::stereo_T for the stereo frame (kStereoFrameId, Monodepth2's "s");
 //   loss = MonodepthLoss(clean target, clean sources, those disparities and transforms).
 //
 // `inputs` are what the networks see (jittered, or adversarially perturbed in SCAT); the

@@ -135,7 +135,7 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   if (config.data_source == "kitti") {
     const std::string split = config.train_split.empty() ? config.data_root + "/splits/train_files.txt" : config.train_split;
     ASSIGN_OR_RETURN(auto entries, kitti::ReadSplitFile(split));
-    ASSIGN_OR_RETURN(samples, KittiSamples(config.data_root, entries, t->frame_ids_));
+    ASSIGN_OR_RETURN(samples, KittiSamples(config.data_root, entries, t->frame_ids_, config.stereo_baseline));
     spdlog::info("training split {}: {} samples ({} skipped: a neighbour frame is missing)", split,
                  samples.samples.size(), samples.skipped_missing_neighbours);
   } else {

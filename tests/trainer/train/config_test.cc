@@ -4,6 +4,7 @@
 
 #include "core/io/file.h"
 #include "tests/test_util.h"
+#include "trainer/data/samples.h"
 #include "trainer/train/config.h"
 
 namespace scat::train {
@@ -55,6 +56,15 @@ TEST(TrainConfigTest, ErrorsNameTheKeyAndTheValue) {
   TrainConfig ids;
   ids.frame_ids = "-1,0,1";
   EXPECT_EQ(ValidateConfig(ids).code(), StatusCode::kInvalidArgument);
+  // 's' is the stereo frame, once; other words are not frame ids.
+  auto stereo = ParseFrameIds("0,-1,1,s");
+  ASSERT_TRUE(stereo.ok()) << stereo.status();
+  EXPECT_EQ(*stereo, (std::vector<int>{0, -1, 1, kStereoFrameId}));
+  EXPECT_EQ(ParseFrameIds("0,s,s").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(ParseFrameIds("0,x").status().message().find("'x' is not an integer or 's'"), std::string::npos);
+  TrainConfig baseline;
+  baseline.stereo_baseline = 0;
+  EXPECT_EQ(ValidateConfig(baseline).code(), StatusCode::kInvalidArgument);
   TrainConfig mode;
   mode.mode = "magic";
   EXPECT_EQ(ValidateConfig(mode).code(), StatusCode::kInvalidArgument);
