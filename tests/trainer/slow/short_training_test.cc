@@ -1,6 +1,13 @@
 // A short self-supervised training on TinyCity (a few minutes on 2 cores, 192x64) lowers the
 // test-split abs_rel clearly below the untrained network's (which scores like the "median
 // depth everywhere" baseline). Labelled `slow`: SCAT_TEST_LABELS=slow scripts/test.sh.
+//
+// The training uses the temporal neighbours and the stereo partner (frame ids 0,-1,1,s,
+// Monodepth2's "MS"). Monocular alone does not get there in 600 steps from scratch: the road
+// straight ahead, near the focus of expansion, moves a fraction of a pixel between frames at
+// this size, the automask drops it, and the network leaves it at the far end of its range
+// (abs_rel 0.49-0.55 against 0.43 untrained, docs/training.md); the 0.54 m baseline makes
+// every pixel's depth observable.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -40,7 +47,7 @@ TEST(ShortTrainingTest, TinyCityAbsRelDropsClearlyBelowTheUntrainedNetwork) {
   auto train = testing::Exec(Bin("scat-train") + " --data " + data + " --output " + (dir / "run") +
                              " --set model.width=192 --set model.height=64 --set train.batch_size=4"
                              " --set train.max_steps=600 --set train.epochs=100 --set data.val_split=none"
-                             " --set output.log_every_steps=50 --set train.seed=1");
+                             " --set output.log_every_steps=50 --set train.seed=1 --set data.frame_ids=0,-1,1,s");
   ASSERT_EQ(train.code, 0) << train.output;
   auto e1 = testing::Exec(Bin("scat-eval") + " --model " + (dir / "run/last.ckpt") + " --data " + data + " --split " +
                           split + " --gt annotated --json " + (dir / "trained.json"));
