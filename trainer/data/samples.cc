@@ -1,6 +1,7 @@
 #include "trainer/data/samples.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -33,24 +34,31 @@ bool Exists(const std::string& p) {
 StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kitti::SplitEntry>& entries,
                                   const std::vector<int>& frame_ids, double stereo_baseline) {
   RETURN_IF_ERROR(CheckFrameIds(frame_ids));
-  std::map<std::pair<std::string, int>, NormalizedIntrinsics> intrinsics;  // (date, camera)
+  const bool with_stereo = std::find(frame_ids.begin(), frame_ids.end(), kStereoFrameId) != frame_ids.end();
+  std::map<std::string, kitti::CamToCamCalibration> calibrations;  // by date
+  auto camera_of = [&](const std::string& date, int camera) -> StatusOr<const kitti::RectifiedCamera*> {
+    auto it = calibrations.find(date);
+    if (it == calibrations.end()) {
+      ASSIGN_OR_RETURN(auto calib, kitti::ReadCamToCam(kitti::CamToCamPath(root, date)));
+      it = calibrations.emplace(date, std::move(calib)).first;
+    }
+    auto cam = it->second.cameras.find(camera);
+    if (cam == it->second.cameras.end()) {
+      return NotFoundError("camera " + std::to_string(camera) + " is not in " + kitti::CamToCamPath(root, date));
+    }
+    return &cam->second;
+  };
   SampleList out;
   for (const auto& e : entries) {
     const std::string date = kitti::DateOfFolder(e.folder);
-    const int camera = kitti::CameraOfSide(e.side);
-    auto key = std::make_pair(date, camera);
-    auto it = intrinsics.find(key);
-    if (it == intrinsics.end()) {
-      ASSIGN_OR_RETURN(auto calib, kitti::ReadCamToCam(kitti::CamToCamPath(root, date)));
-      auto cam = calib.cameras.find(camera);
-      if (cam == calib.cameras.end()) {
-        return NotFoundError("camera " + std::to_string(camera) + " is not in " + kitti::CamToCamPath(root, date));
-      }
-      ASSIGN_OR_RETURN(auto n, kitti::NormalizedIntrinsicsOf(cam->second));
-      it = intrinsics.emplace(key, n).first;
-    }
+    ASSIGN_OR_RETURN(const kitti::RectifiedCamera* cam, camera_of(date, kitti::CameraOfSide(e.side)));
     SampleRef s;
-    s.intrinsics = it->second;
+    ASSIGN_OR_RETURN(s.intrinsics, kitti::NormalizedIntrinsicsOf(*cam));
+    if (with_stereo) {
+      // P_rect_0i[0][3] = fx · x_i of camera i in rectified camera-0 coordinates.
+      ASSIGN_OR_RETURN(const kitti::RectifiedCamera* other, camera_of(date, kitti::CameraOfSide(e.side == 'l' ? 'r' : 'l')));
+      s.stereo_baseline_m = std::abs(cam->P_rect[3] / cam->P_rect[0] - other->P_rect[3] / other->P_rect[0]);
+    }
     s.label = e.folder + " " + std::to_string(e.frame) + " " + e.side;
     s.depth_gt = kitti::DepthGtPath(root, e.folder, e.frame, e.side);
     bool complete = true;

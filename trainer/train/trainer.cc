@@ -144,6 +144,15 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
     spdlog::info("video folder {}: {} samples ({} frames at the ends skipped)", config.data_root, samples.samples.size(),
                  samples.skipped_missing_neighbours);
   }
+  if (!samples.samples.empty() && samples.samples.front().stereo_baseline_m > 0) {
+    // Stereo-trained depth is in baseline units: depth_scale turns it into metres.
+    double metres = 0;
+    for (const auto& s : samples.samples) metres += s.stereo_baseline_m;
+    metres /= static_cast<double>(samples.samples.size());
+    t->depth_scale_ = metres / config.stereo_baseline;
+    spdlog::info("stereo frame: baseline {:.4f} m = {} depth units, so the checkpoints' depth_scale is {:.3f} m per unit",
+                 metres, config.stereo_baseline, t->depth_scale_);
+  }
   if (static_cast<int>(samples.samples.size()) < config.batch_size) {
     return InvalidArgumentError("only " + std::to_string(samples.samples.size()) + " training samples, fewer than one batch of " +
                                 std::to_string(config.batch_size));
@@ -219,6 +228,7 @@ CheckpointMetadata Trainer::Metadata() const {
   CheckpointMetadata meta;
   meta.architecture = depth_->arch();
   meta.training_mode = config_.mode;
+  meta.depth_scale = depth_scale_;
   meta.hyperparameters = {{"config", ConfigToJson(config_)}};
   if (config_.mode == "ada" || config_.mode == "scat") meta.hyperparameters["adversarial"] = AdversarialSummary(config_);
   meta.data = {{"root", config_.data_root},

@@ -80,6 +80,7 @@ class Trainer {
 
   TrainConfig config_;
   std::vector<int> frame_ids_;
+  double depth_scale_ = 1.0;  // metres per depth unit: 1 (relative) unless trained with the stereo frame
   torch::Device device_ = torch::kCPU;
   DepthNet depth_{nullptr};
   PoseNet pose_{nullptr};

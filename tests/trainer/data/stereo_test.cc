@@ -47,10 +47,14 @@ TEST_F(StereoFrameTest, OtherCameraOfTheSameTimeWithSignedBaseline) {
   EXPECT_NE(r.frames[3].find("image_02/data/0000000002.png"), std::string::npos) << r.frames[3];
   EXPECT_DOUBLE_EQ(l.stereo_tx, -0.25);
   EXPECT_DOUBLE_EQ(r.stereo_tx, 0.25);
+  // The metric baseline from P_rect_02 / P_rect_03 (TinyCity: KITTI's 0.54 m).
+  EXPECT_NEAR(l.stereo_baseline_m, synth::kStereoBaselineM, 1e-5);
+  EXPECT_NEAR(r.stereo_baseline_m, synth::kStereoBaselineM, 1e-5);
   // Without "s" there is no stereo transform.
   auto mono = KittiSamples(Root(), {{kDrive, 1, 'l'}}, DefaultFrameIds());
   ASSERT_TRUE(mono.ok());
   EXPECT_EQ(mono->samples[0].stereo_tx, 0.0);
+  EXPECT_EQ(mono->samples[0].stereo_baseline_m, 0.0);
 }
 
 TEST_F(StereoFrameTest, MissingPartnerIsSkippedAndCounted) {
