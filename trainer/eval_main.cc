@@ -2,12 +2,14 @@
 // Monodepth2 split, optionally with the KITTI-C robustness metrics.
 //
 //   scat-eval (--model M.ckpt | --baseline median) --data DIR --split FILE --gt velodyne|annotated
-//             [--report FILE.md] [--json FILE.json] [--store] [--device cpu] [--batch N]
+//             [--report FILE.md] [--json FILE.json] [--store] [--no-median-scaling]
+//             [--device cpu] [--batch N]
 //             [--max-images N] [--corruptions all|LIST [--severities LIST] [--kittic DIR]
 //              [--ce-reference REPORT.json] [--chart FILE.png]]
 //
 // Prints the Markdown report to stdout (logs go to stderr). --store records the results in
-// the checkpoint's metadata under evaluation["<split stem>_<gt>"] and rewrites it atomically.
+// the checkpoint's metadata under evaluation["<split stem>_<gt>"] (+ "_metric" with
+// --no-median-scaling) and rewrites it atomically.
 // Exit 0 on success, 1 when the evaluation fails (a missing image or ground-truth file, ...),
 // 2 for bad arguments or an unusable model. See docs/evaluation.md.
 #include <CLI/CLI.hpp>
@@ -74,7 +76,7 @@ int main(int argc, char** argv) {
   std::string corruptions, severities = "1-5", kittic, ce_reference, chart, frost_dir;
   int batch = 8, max_images = 0, threads = 0;
   uint32_t seed = 42;
-  bool store = false;
+  bool store = false, no_median_scaling = false;
   auto* model_opt = app.add_option("--model", model, "model checkpoint (.ckpt)");
   auto* baseline_opt = app.add_option("--baseline", baseline, "evaluate a baseline instead of a model: median")
                            ->check(CLI::IsMember({"median"}));
@@ -86,6 +88,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"velodyne", "annotated"}));
   app.add_option("--report", report, "write the Markdown report here as well");
   app.add_option("--json", json_path, "write the JSON report here");
+  app.add_flag("--no-median-scaling", no_median_scaling,
+               "compare the model's depth in metres (its depth_scale, e.g. stereo-trained) with the ground "
+               "truth as it is, instead of scaling each prediction to the ground truth's median")
+      ->needs(model_opt);
   app.add_flag("--store", store, "record the results in the checkpoint's metadata (rewritten atomically)")
       ->needs(model_opt);
   app.add_option("--device", device, "cpu, cuda or cuda:N")->capture_default_str();
@@ -171,6 +177,7 @@ int main(int argc, char** argv) {
 
   eval::EvaluationOptions opts;
   opts.gt = *gt;
+  opts.eigen.median_scaling = !no_median_scaling;
   opts.batch_size = batch;
   opts.max_images = max_images;
   opts.threads = threads;
@@ -195,7 +202,10 @@ int main(int argc, char** argv) {
   std::string md = "# Depth evaluation: " + name + "\n\n";
   md += "- data: `" + data + "`, split: `" + split + "` (" + std::to_string(result->num_images) + " images)\n";
   md += "- ground truth: " + std::string(eval::GtSourceName(*gt)) +
-        ", Eigen crop, depth range 1e-3..80 m, per-image median scaling\n";
+        ", Eigen crop, depth range 1e-3..80 m, " +
+        (no_median_scaling ? "no median scaling (depth_scale " + Fixed(estimator->metadata().depth_scale, 3) + " m per unit)"
+                           : std::string("per-image median scaling")) +
+        "\n";
   if (estimator) {
     md += "- model: `" + model + "` (" + estimator->metadata().training_mode + ", " +
           std::to_string(estimator->input_width()) + "x" + std::to_string(estimator->input_height()) + ")\n";
@@ -212,6 +222,7 @@ int main(int argc, char** argv) {
   nlohmann::json j = result->ToJson();
   j["num_images"] = result->num_images;
   j["gt"] = eval::GtSourceName(*gt);
+  j["median_scaling"] = !no_median_scaling;
   j["split"] = split;
   j["data"] = data;
   j[estimator ? "model" : "baseline"] = estimator ? model : baseline;
@@ -235,7 +246,7 @@ int main(int argc, char** argv) {
     stored.erase("model");
     stored["evaluated_at"] = UtcTimestamp();
     if (stored.contains("robustness")) stored["robustness"].erase("cases");
-    const std::string key = eval::EvaluationKey(split, *gt);
+    const std::string key = eval::EvaluationKey(split, *gt) + (no_median_scaling ? "_metric" : "");
     if (!(s = eval::StoreEvaluation(model, key, stored)).ok()) return Fail(kEvalFailed, s);
     spdlog::info("stored as evaluation[\"{}\"] in {}", key, model);
   }

@@ -89,6 +89,43 @@ TEST_F(EvalToolTest, ModelEvaluationWritesReportJsonAndStoresIntoTheCheckpoint) 
   EXPECT_EQ(again.code, 0) << again.output;
 }
 
+// --no-median-scaling compares the model's depth in metres (depth_scale included) as it is:
+// the library's numbers without median scaling, changed by the checkpoint's depth_scale,
+// which median scaling cancels.
+TEST_F(EvalToolTest, NoMedianScalingUsesTheCheckpointsDepthScale) {
+  TempDir out;
+  const std::string scaled = out / "scaled.ckpt";
+  ProcResult r = Exec(Bin("scat-export") + " --model " + Model() + " --output " + scaled + " --depth-scale 5.4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto abs_rel = [&](const std::string& model, const std::string& flags) {
+    ProcResult e = Exec(Eval() + " --model " + model + " --split " + Split() + flags + " --json " + (out / "e.json"));
+    EXPECT_EQ(e.code, 0) << e.output;
+    nlohmann::json j = ReadJson(out / "e.json");
+    EXPECT_EQ(j["median_scaling"].get<bool>(), flags.empty());
+    if (!flags.empty()) {
+      EXPECT_NE(e.output.find("no median scaling"), std::string::npos) << e.output;
+    }
+    return j["abs_rel"].get<double>();
+  };
+  const double median = abs_rel(Model(), ""), median_scaled = abs_rel(scaled, "");
+  const double raw = abs_rel(Model(), " --no-median-scaling"), raw_scaled = abs_rel(scaled, " --no-median-scaling");
+  EXPECT_NEAR(median, median_scaled, 1e-6);
+  EXPECT_GT(std::abs(raw - raw_scaled), 0.05) << raw << " " << raw_scaled;
+  auto est = DepthEstimator::Create(scaled, {});
+  ASSERT_TRUE(est.ok()) << est.status();
+  auto split = kitti::ReadSplitFile(Split());
+  ASSERT_TRUE(split.ok());
+  EvaluationOptions o;
+  o.eigen.median_scaling = false;
+  auto lib = EvaluateWith(EstimatorDisparity(**est), RawImages(Data()), Data(), *split, o);
+  ASSERT_TRUE(lib.ok()) << lib.status();
+  EXPECT_NEAR(raw_scaled, lib->ToJson()["abs_rel"].get<double>(), 1e-9);
+  // A baseline has no depth in metres to compare.
+  r = Exec(Eval() + " --baseline median --split " + Split() + " --no-median-scaling");
+  EXPECT_NE(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("--no-median-scaling requires --model"), std::string::npos) << r.output;
+}
+
 TEST_F(EvalToolTest, MedianBaselineMatchesTheLibrary) {
   TempDir out;
   ProcResult r = Exec(Eval() + " --baseline median --split " + Split() + " --json " + (out / "b.json"));
