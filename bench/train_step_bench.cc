@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   CLI::App app{"bench-train-step: training throughput of the baseline step"};
   std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"}, modes = {"baseline"};
   int batch = 4, steps = 6, warmup = 2, threads = 0, workers = 2;
-  std::string profile;
+  std::string profile, frame_ids_text = "0,-1,1";
   int op_table = 0;
   app.add_option("--sizes", sizes, "training sizes WxH")->delimiter(',')->capture_default_str();
   app.add_option("--layouts", layouts, "nchw, channels_last")->delimiter(',')->capture_default_str();
@@ -95,11 +95,18 @@ int main(int argc, char** argv) {
   app.add_option("--warmup", warmup, "untimed steps first")->capture_default_str();
   app.add_option("--threads", threads, "intra-op threads (0 = every core)")->capture_default_str();
   app.add_option("--workers", workers, "data-loading threads")->capture_default_str();
+  app.add_option("--frame-ids", frame_ids_text, "data.frame_ids of the step ('s': the stereo frame)")->capture_default_str();
   app.add_option("--profile", profile, "write a chrome://tracing JSON of the last timed step of the last case");
   app.add_option("--op-table", op_table,
                  "print the N ops with the most time (by name and input shapes) in the last timed step of each case");
   CLI11_PARSE(app, argc, argv);
   ConfigureTorchThreads(threads);
+  auto frame_ids = ParseFrameIds(frame_ids_text);
+  if (!frame_ids.ok()) {
+    std::fprintf(stderr, "%s\n", frame_ids.status().ToString().c_str());
+    return 2;
+  }
+  std::printf("frame ids %s, ", frame_ids_text.c_str());
   std::printf("threads %d, batch %d, %d timed steps after %d warm-up\n", torch::get_num_threads(), batch, steps, warmup);
   std::printf("%-8s %-14s %-9s %9s %8s %6s %6s %6s %6s %7s %9s %9s %8s\n", "size", "layout", "mode", "img/s", "cpu_s", "data", "fwd",
               "bwd", "optim", "step_x", "vs_nchw", "vs_python", "faults");
@@ -127,7 +134,7 @@ int main(int argc, char** argv) {
     for (int d = 1; d <= 2; ++d)
       for (int f = 1; f + 1 < so.frames; ++f)
         entries.push_back({"2000_01_01/2000_01_01_drive_000" + std::to_string(d) + "_sync", f, 'l'});
-    auto samples = KittiSamples(dir, entries, DefaultFrameIds());
+    auto samples = KittiSamples(dir, entries, *frame_ids);
     if (!samples.ok()) {
       std::fprintf(stderr, "%s\n", samples.status().ToString().c_str());
       return 1;
@@ -155,7 +162,7 @@ int main(int argc, char** argv) {
         ctx.depth = DepthNet(arch);
         ctx.pose = PoseNet(18);
         ctx.config = c;
-        ctx.frame_ids = DefaultFrameIds();
+        ctx.frame_ids = *frame_ids;
         auto mode = MakeTrainingMode(ctx);
         if (!mode.ok()) {
           std::fprintf(stderr, "%s\n", mode.status().ToString().c_str());

@@ -105,7 +105,10 @@ class AdversarialMode : public TrainingMode {
       c_.depth->train();
       c_.pose->train();
       const auto t0 = std::chrono::steady_clock::now();
-      auto clean = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_);
+      const bool stereo_warmup = step_ < c_.config.stereo_warmup_steps;
+      if (c_.config.stereo_warmup_steps > 0) stats.extra["stereo_warmup"] = stereo_warmup ? 1.0 : 0.0;
+      auto clean = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
+                                         stereo_warmup);
       const double loss_clean = clean.loss.total.item<double>();
       stats.forward_s = SecondsSince(t0);
       if (!std::isfinite(loss_clean)) return FailedPreconditionError("the clean loss is not finite; step skipped");
@@ -123,7 +126,8 @@ class AdversarialMode : public TrainingMode {
       int from_current = 0;
       double delta_rms = 0;
       torch::Tensor perturbed = Perturb(batch.frames_aug, &from_current, &delta_rms);
-      auto adversarial = SelfSupervisedForward(c_.depth, c_.pose, perturbed, batch, c_.frame_ids, loss_options_, format_);
+      auto adversarial = SelfSupervisedForward(c_.depth, c_.pose, perturbed, batch, c_.frame_ids, loss_options_, format_,
+                                               stereo_warmup);
       const double loss_adv = adversarial.loss.total.item<double>();
       stats.forward_s += SecondsSince(t2);
       if (!std::isfinite(loss_adv)) {

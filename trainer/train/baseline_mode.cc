@@ -32,7 +32,9 @@ class BaselineMode : public TrainingMode {
       c_.depth->train();
       c_.pose->train();
       auto t0 = std::chrono::steady_clock::now();
-      auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_);
+      const bool stereo_warmup = steps_ < c_.config.stereo_warmup_steps;
+      auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
+                                       stereo_warmup);
       stats.forward_s = SecondsSince(t0);
       stats.loss = out.loss.total.item<double>();
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
@@ -47,6 +49,7 @@ class BaselineMode : public TrainingMode {
       ++steps_;
       stats.optimizer_s = SecondsSince(t2);
       if (c_.config.freeze_depth_steps > 0) stats.extra["depth_frozen"] = depth_frozen ? 1.0 : 0.0;
+      if (c_.config.stereo_warmup_steps > 0) stats.extra["stereo_warmup"] = stereo_warmup ? 1.0 : 0.0;
       for (size_t s = 0; s < out.loss.scales.size(); ++s) {
         stats.extra["identity_fraction_" + std::to_string(s)] = out.loss.scales[s].identity_fraction;
       }
@@ -76,7 +79,7 @@ class BaselineMode : public TrainingMode {
   loss::MonodepthLossOptions loss_options_;
   torch::MemoryFormat format_;
   torch::optim::Adam adam_;
-  int64_t steps_ = 0;  // steps taken by this mode (train.freeze_depth_steps)
+  int64_t steps_ = 0;  // steps taken by this mode (train.freeze_depth_steps, train.stereo_warmup_steps)
 };
 
 }  // namespace

@@ -67,6 +67,10 @@ const std::vector<Binding>& Bindings() {
       Bind("train.prefetch_batches", &TrainConfig::prefetch_batches, "batches prepared ahead of the training step"),
       Bind("train.channels_last", &TrainConfig::channels_last, "keep weights and activations channels-last (NHWC)"),
       Bind("train.freeze_depth_steps", &TrainConfig::freeze_depth_steps, "train only the pose network for the first N steps (fine-tuning a pretrained depth network); ada/scat run only the clean branch then, and their ramp starts after"),
+      Bind("train.stereo_warmup_steps", &TrainConfig::stereo_warmup_steps,
+           "with the stereo frame 's': the first N steps use the stereo source alone, so that the baseline, not the "
+           "pose network's first guesses, sets the depth scale (from scratch, mono + stereo otherwise settles on the "
+           "temporal sources' scale); 0 = off"),
       Bind("loss.num_scales", &TrainConfig::num_scales, "decoder scales in the loss (1-4)"),
       Bind("loss.automask", &TrainConfig::automask, "auto-masking of static pixels (identity reprojection)"),
       Bind("loss.smoothness_weight", &TrainConfig::smoothness_weight, "edge-aware smoothness weight (divided by 2^scale)"),
@@ -305,8 +309,12 @@ Status ValidateConfig(const TrainConfig& c) {
   if (!(c.min_depth > 0) || !(c.max_depth > c.min_depth)) return bad("need 0 < model.min_depth < model.max_depth");
   static const std::set<std::string> metrics = {"abs_rel", "sq_rel", "rmse", "rmse_log", "a1", "a2", "a3"};
   if (!metrics.count(c.best_metric)) return bad("output.best_metric '" + c.best_metric + "' is not a depth metric");
-  RETURN_IF_ERROR(ParseFrameIds(c.frame_ids).status());
+  ASSIGN_OR_RETURN(const auto ids, ParseFrameIds(c.frame_ids));
   if (!(c.stereo_baseline > 0)) return bad("data.stereo_baseline must be > 0");
+  if (c.stereo_warmup_steps < 0) return bad("train.stereo_warmup_steps must be >= 0");
+  if (c.stereo_warmup_steps > 0 && std::find(ids.begin(), ids.end(), kStereoFrameId) == ids.end()) {
+    return bad("train.stereo_warmup_steps needs the stereo frame 's' in data.frame_ids");
+  }
   return Status::Ok();
 }
 

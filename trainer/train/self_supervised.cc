@@ -8,30 +8,40 @@ namespace scat::train {
 
 SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
                                            const Batch& batch, const std::vector<int>& frame_ids,
-                                           const loss::MonodepthLossOptions& options, torch::MemoryFormat format) {
+                                           const loss::MonodepthLossOptions& options, torch::MemoryFormat format,
+                                           bool stereo_warmup) {
   SelfSupervisedOutput out;
   auto target_in = inputs.select(1, 0).contiguous(format);
   out.disparities = depth->forward(target_in);
-  loss::LossInputs in;
+  loss::LossInputs in, temporal;  // temporal: the warm-up's pose-only term
   in.target = batch.frames.select(1, 0);
   in.target_pyramid = batch.target_pyramid;
   in.K = batch.K;
   in.inv_K = batch.inv_K;
+  temporal = in;
   for (size_t i = 1; i < frame_ids.size(); ++i) {
-    in.sources.push_back(batch.frames.select(1, static_cast<int64_t>(i)));
+    auto source = batch.frames.select(1, static_cast<int64_t>(i));
     if (frame_ids[i] == kStereoFrameId) {  // fixed stereo transform, no pose network
       TORCH_CHECK(batch.stereo_T.defined(), "the stereo frame needs Batch::stereo_T");
       out.transforms.push_back(batch.stereo_T);
+      in.sources.push_back(source);
+      in.transforms.push_back(batch.stereo_T);
       continue;
     }
     auto source_in = inputs.select(1, static_cast<int64_t>(i)).contiguous(format);
     const bool earlier = frame_ids[i] < 0;
     auto p = earlier ? pose->forward(source_in, target_in) : pose->forward(target_in, source_in);
     out.transforms.push_back(TransformFromParameters(p.axisangle, p.translation, /*invert=*/earlier));
+    auto& term = stereo_warmup ? temporal : in;
+    term.sources.push_back(source);
+    term.transforms.push_back(out.transforms.back());
   }
-  in.transforms = out.transforms;
   in.disparities = out.disparities;
   out.loss = loss::MonodepthLoss(in, options);
+  if (stereo_warmup && !temporal.sources.empty()) {
+    for (const auto& d : out.disparities) temporal.disparities.push_back(d.detach());
+    out.loss.total = out.loss.total + loss::MonodepthLoss(temporal, options).total;
+  }
   return out;
 }
 

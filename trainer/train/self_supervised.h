@@ -29,10 +29,19 @@ struct SelfSupervisedOutput {
 
 // inputs: (B, F, 3, H, W) on the networks' device; frame_ids[0] == 0. The network inputs
 // are made `format`-contiguous (ChannelsLast for NHWC networks).
+//
+// stereo_warmup (train.stereo_warmup_steps; needs the stereo frame): the depth network learns
+// from the stereo source alone (the loss's per-pixel minimum over the stereo source and its
+// identity), and the temporal sources form a second loss against the *detached* depth, which
+// trains only the pose network. The baseline then sets the depth scale and the pose network
+// learns motion in it; from scratch, the joint minimum otherwise settles on the scale of the
+// pose network's first, near-zero translations and leaves the stereo source unused.
+// loss.total is the sum of the two; loss.scales describe the stereo term.
 SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
                                            const Batch& batch, const std::vector<int>& frame_ids,
                                            const loss::MonodepthLossOptions& options,
-                                           torch::MemoryFormat format = torch::MemoryFormat::Contiguous);
+                                           torch::MemoryFormat format = torch::MemoryFormat::Contiguous,
+                                           bool stereo_warmup = false);
 
 // θ: the depth network's parameters, then the pose network's.
 std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose);

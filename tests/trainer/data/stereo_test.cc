@@ -10,6 +10,7 @@
 #include "tests/test_util.h"
 #include "trainer/data/dataset.h"
 #include "trainer/data/samples.h"
+#include "trainer/train/self_supervised.h"
 
 namespace scat::train {
 namespace {
@@ -119,6 +120,67 @@ TEST_F(StereoFrameTest, TransformExplainsTheTargetFlippedOrNot) {
     ASSERT_EQ(batch->stereo_T.sizes(), (std::vector<int64_t>{2, 4, 4}));
     EXPECT_TRUE(torch::equal(batch->stereo_T[1], samples[1].stereo_T));
   }
+}
+
+// The training forward: the stereo source takes the sample's fixed transform (no pose
+// network); in the stereo warm-up the depth network's gradient is the stereo term's alone
+// (the same as a forward without the temporal sources) and the temporal sources reach only
+// the pose network.
+TEST_F(StereoFrameTest, ForwardUsesTheFixedTransformAndTheWarmUpKeepsTemporalGradientsFromDepth) {
+  auto list = KittiSamples(Root(), {{kDrive, 1, 'l'}, {kDrive, 2, 'l'}}, kStereoIds);
+  ASSERT_TRUE(list.ok()) << list.status();
+  DatasetOptions o;
+  o.width = 160;
+  o.height = 64;
+  MonoDataset ds(*list, o);
+  auto a = ds.Get(0, 0), b = ds.Get(1, 0);
+  ASSERT_TRUE(a.ok() && b.ok());
+  auto batch = Collate({*a, *b});
+  ASSERT_TRUE(batch.ok()) << batch.status();
+  torch::manual_seed(0);
+  Architecture arch;
+  arch.width = 160;
+  arch.height = 64;
+  DepthNet depth(arch);
+  PoseNet pose(18);
+  depth->eval();  // batch norm from its running statistics: three forwards see the same network
+  pose->eval();
+  loss::MonodepthLossOptions lo;
+  lo.identity_noise = 0;
+  auto grads = [](torch::nn::Module& m) {
+    std::vector<torch::Tensor> g;
+    for (auto& p : m.parameters()) g.push_back(p.grad().defined() ? p.grad().clone() : torch::zeros_like(p));
+    m.zero_grad();
+    return torch::cat([&] {
+      std::vector<torch::Tensor> flat;
+      for (auto& t : g) flat.push_back(t.flatten());
+      return flat;
+    }());
+  };
+  auto all = SelfSupervisedForward(depth, pose, batch->frames_aug, *batch, kStereoIds, lo);
+  ASSERT_EQ(all.transforms.size(), 3u);
+  EXPECT_TRUE(torch::equal(all.transforms[2], batch->stereo_T));
+
+  auto warm = SelfSupervisedForward(depth, pose, batch->frames_aug, *batch, kStereoIds, lo,
+                                    torch::MemoryFormat::Contiguous, /*stereo_warmup=*/true);
+  ASSERT_EQ(warm.transforms.size(), 3u);
+  warm.loss.total.backward();
+  const auto depth_warm = grads(*depth), pose_warm = grads(*pose);
+
+  Batch stereo = *batch;  // the target and its stereo partner only
+  stereo.frames = batch->frames.index_select(1, torch::tensor({0, 3}));
+  stereo.frames_aug = batch->frames_aug.index_select(1, torch::tensor({0, 3}));
+  auto only = SelfSupervisedForward(depth, pose, stereo.frames_aug, stereo, {0, kStereoFrameId}, lo);
+  only.loss.total.backward();
+  const auto depth_only = grads(*depth), pose_only = grads(*pose);
+
+  EXPECT_GT(depth_warm.norm().item<double>(), 0);
+  EXPECT_TRUE(torch::allclose(depth_warm, depth_only, 1e-4, 1e-9))
+      << (depth_warm - depth_only).abs().max().item<double>() << " of " << depth_only.abs().max().item<double>();
+  EXPECT_GT(pose_warm.norm().item<double>(), 0);  // the temporal term trains the pose network
+  EXPECT_EQ(pose_only.norm().item<double>(), 0);
+  // The warm-up's loss is the stereo term plus the temporal term.
+  EXPECT_GT(warm.loss.total.item<double>(), only.loss.total.item<double>());
 }
 
 }  // namespace

@@ -65,6 +65,13 @@ TEST(TrainConfigTest, ErrorsNameTheKeyAndTheValue) {
   TrainConfig baseline;
   baseline.stereo_baseline = 0;
   EXPECT_EQ(ValidateConfig(baseline).code(), StatusCode::kInvalidArgument);
+  TrainConfig warmup;
+  warmup.stereo_warmup_steps = 100;  // without 's'
+  auto no_stereo = ValidateConfig(warmup);
+  EXPECT_EQ(no_stereo.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(no_stereo.message().find("needs the stereo frame"), std::string::npos) << no_stereo;
+  warmup.frame_ids = "0,-1,1,s";
+  EXPECT_TRUE(ValidateConfig(warmup).ok());
   TrainConfig mode;
   mode.mode = "magic";
   EXPECT_EQ(ValidateConfig(mode).code(), StatusCode::kInvalidArgument);
