@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -152,6 +153,11 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
     t->depth_scale_ = metres / config.stereo_baseline;
     spdlog::info("stereo frame: baseline {:.4f} m = {} depth units, so the checkpoints' depth_scale is {:.3f} m per unit",
                  metres, config.stereo_baseline, t->depth_scale_);
+    const bool temporal = std::any_of(t->frame_ids_.begin() + 1, t->frame_ids_.end(), [](int id) { return id != kStereoFrameId; });
+    if (temporal && config.stereo_warmup_steps == 0 && config.init_checkpoint.empty()) {
+      spdlog::warn("mono + stereo from scratch without train.stereo_warmup_steps: the depth tends to settle on the pose "
+                   "network's scale, not the baseline's, and depth_scale would then be wrong (docs/training.md)");
+    }
   }
   if (static_cast<int>(samples.samples.size()) < config.batch_size) {
     return InvalidArgumentError("only " + std::to_string(samples.samples.size()) + " training samples, fewer than one batch of " +
