@@ -88,10 +88,6 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"velodyne", "annotated"}));
   app.add_option("--report", report, "write the Markdown report here as well");
   app.add_option("--json", json_path, "write the JSON report here");
-  app.add_flag("--no-median-scaling", no_median_scaling,
-               "compare the model's depth in metres (its depth_scale, e.g. stereo-trained) with the ground "
-               "truth as it is, instead of scaling each prediction to the ground truth's median")
-      ->needs(model_opt);
   app.add_flag("--store", store, "record the results in the checkpoint's metadata (rewritten atomically)")
       ->needs(model_opt);
   app.add_option("--device", device, "cpu, cuda or cuda:N")->capture_default_str();
@@ -117,6 +113,13 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "on-the-fly corruption seed")->capture_default_str()->needs(corr_opt);
   app.add_option("--frost-textures", frost_dir, "official frost texture files for on-the-fly frost")
       ->needs(corr_opt);
+  auto* metric_opt =
+      app.add_flag("--no-median-scaling", no_median_scaling,
+                   "compare the model's depth in metres (its depth_scale, e.g. stereo-trained) with the ground "
+                   "truth as it is, instead of scaling each prediction to the ground truth's median")
+          ->needs(model_opt);
+  // KITTI-C's CE references are median-scaled errors.
+  metric_opt->excludes(corr_opt);
   CLI11_PARSE(app, argc, argv);
   ConfigureTorchThreads();
   if (model.empty() && baseline.empty()) {

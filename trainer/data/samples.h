@@ -37,7 +37,7 @@ struct SampleRef {
   // before any flip (−baseline for a left target, +baseline for a right one). Default: 0.
   double stereo_tx = 0;
   // With the stereo frame: the cameras' distance in metres from the calibration's P_rect
-  // (KITTI 2011_09_26: 0.532). Default: 0.
+  // (KITTI 2011_09_26: 0.533). Default: 0.
   double stereo_baseline_m = 0;
 };
 

@@ -251,10 +251,11 @@ class AdversarialMode : public TrainingMode {
   }
 
   // The adversarial weight: scat.adversarial_weight, ramped linearly over scat.ramp_steps
-  // steps counted from the end of the pose warm-up.
+  // steps counted from the end of the pose and stereo warm-ups.
   double AdversarialWeight() const {
     double w = c_.config.adversarial_weight;
-    const double since = static_cast<double>(step_ - c_.config.freeze_depth_steps + 1);
+    const int64_t warmup = std::max(c_.config.freeze_depth_steps, c_.config.stereo_warmup_steps);
+    const double since = static_cast<double>(step_ - warmup + 1);
     if (parts_.ramp) w *= std::clamp(since / static_cast<double>(c_.config.ramp_steps), 0.0, 1.0);
     return w;
   }

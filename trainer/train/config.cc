@@ -312,6 +312,9 @@ Status ValidateConfig(const TrainConfig& c) {
   ASSIGN_OR_RETURN(const auto ids, ParseFrameIds(c.frame_ids));
   if (!(c.stereo_baseline > 0)) return bad("data.stereo_baseline must be > 0");
   if (c.stereo_warmup_steps < 0) return bad("train.stereo_warmup_steps must be >= 0");
+  if (c.stereo_warmup_steps > 0 && c.mode == "supervised") {
+    return bad("train.stereo_warmup_steps is for the self-supervised modes, not supervised");
+  }
   if (c.stereo_warmup_steps > 0 && std::find(ids.begin(), ids.end(), kStereoFrameId) == ids.end()) {
     return bad("train.stereo_warmup_steps needs the stereo frame 's' in data.frame_ids");
   }
@@ -404,6 +407,10 @@ nlohmann::json AdversarialSummary(const TrainConfig& c) {
           {"generator", {{"kind", c.generator}, {"channels", c.generator_channels}, {"lr", c.generator_lr}}}};
 }
 
+namespace {
+constexpr long kMaxFrameOffset = 1000;  // far from kStereoFrameId; real offsets are a few frames
+}  // namespace
+
 StatusOr<std::vector<int>> ParseFrameIds(const std::string& text) {
   std::vector<int> ids;
   std::stringstream in(text);
@@ -419,6 +426,9 @@ StatusOr<std::vector<int>> ParseFrameIds(const std::string& text) {
     char* end = nullptr;
     long v = std::strtol(item.c_str(), &end, 10);
     if (item.empty() || *end != '\0') return InvalidArgumentError("data.frame_ids: '" + item + "' is not an integer or 's'");
+    if (v < -kMaxFrameOffset || v > kMaxFrameOffset) {
+      return InvalidArgumentError("data.frame_ids: offset " + item + " is beyond ±" + std::to_string(kMaxFrameOffset));
+    }
     ids.push_back(static_cast<int>(v));
   }
   if (ids.size() < 2 || ids[0] != 0) {

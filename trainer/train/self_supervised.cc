@@ -40,7 +40,9 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
   out.loss = loss::MonodepthLoss(in, options);
   if (stereo_warmup && !temporal.sources.empty()) {
     for (const auto& d : out.disparities) temporal.disparities.push_back(d.detach());
-    out.loss.total = out.loss.total + loss::MonodepthLoss(temporal, options).total;
+    loss::MonodepthLossOptions pose_only = options;
+    pose_only.smoothness_weight = 0;  // no gradient through detached disparities: keep it out of the value too
+    out.loss.total = out.loss.total + loss::MonodepthLoss(temporal, pose_only).total;
   }
   return out;
 }

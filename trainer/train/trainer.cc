@@ -145,7 +145,7 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
     spdlog::info("video folder {}: {} samples ({} frames at the ends skipped)", config.data_root, samples.samples.size(),
                  samples.skipped_missing_neighbours);
   }
-  if (!samples.samples.empty() && samples.samples.front().stereo_baseline_m > 0) {
+  if (!samples.samples.empty() && samples.samples.front().stereo_baseline_m > 0 && config.mode != "supervised") {
     // Stereo-trained depth is in baseline units: depth_scale turns it into metres.
     double metres = 0;
     for (const auto& s : samples.samples) metres += s.stereo_baseline_m;

@@ -124,6 +124,10 @@ TEST_F(EvalToolTest, NoMedianScalingUsesTheCheckpointsDepthScale) {
   r = Exec(Eval() + " --baseline median --split " + Split() + " --no-median-scaling");
   EXPECT_NE(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("--no-median-scaling requires --model"), std::string::npos) << r.output;
+  // KITTI-C's CE references are median-scaled: no metric robustness evaluation.
+  r = Exec(Eval() + " --model " + scaled + " --split " + Split() + " --no-median-scaling --corruptions fog");
+  EXPECT_NE(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("excludes"), std::string::npos) << r.output;
 }
 
 TEST_F(EvalToolTest, MedianBaselineMatchesTheLibrary) {

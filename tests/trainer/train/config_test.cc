@@ -72,6 +72,11 @@ TEST(TrainConfigTest, ErrorsNameTheKeyAndTheValue) {
   EXPECT_NE(no_stereo.message().find("needs the stereo frame"), std::string::npos) << no_stereo;
   warmup.frame_ids = "0,-1,1,s";
   EXPECT_TRUE(ValidateConfig(warmup).ok());
+  warmup.mode = "supervised";
+  EXPECT_EQ(ValidateConfig(warmup).code(), StatusCode::kInvalidArgument);
+  // Offsets stay far from the stereo sentinel.
+  EXPECT_EQ(ParseFrameIds("0,2147483647").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(ParseFrameIds("0,-1001").status().code(), StatusCode::kInvalidArgument);
   TrainConfig mode;
   mode.mode = "magic";
   EXPECT_EQ(ValidateConfig(mode).code(), StatusCode::kInvalidArgument);
