@@ -113,22 +113,19 @@ StatusOr<Batch> Collate(const std::vector<Sample>& samples) {
   b.frames_aug = torch::stack(aug);
   b.K = torch::stack(K);
   b.inv_K = torch::inverse(b.K);
-  if (samples[0].stereo_T.defined()) {
-    std::vector<torch::Tensor> T;
+  // An optional per-sample tensor: stacked when every sample has it, an error when only some do.
+  auto stack_optional = [&samples](torch::Tensor Sample::*member, const char* what, torch::Tensor* out) -> Status {
+    if (!(samples[0].*member).defined()) return Status::Ok();
+    std::vector<torch::Tensor> all;
     for (const auto& x : samples) {
-      if (!x.stereo_T.defined()) return InvalidArgumentError("some samples of the batch have a stereo frame, some not");
-      T.push_back(x.stereo_T);
+      if (!(x.*member).defined()) return InvalidArgumentError(std::string("some samples of the batch have ") + what + ", some not");
+      all.push_back(x.*member);
     }
-    b.stereo_T = torch::stack(T);
-  }
-  if (samples[0].depth_gt.defined()) {
-    std::vector<torch::Tensor> gt;
-    for (const auto& x : samples) {
-      if (!x.depth_gt.defined()) return InvalidArgumentError("some samples of the batch have depth ground truth, some not");
-      gt.push_back(x.depth_gt);
-    }
-    b.depth_gt = torch::stack(gt);
-  }
+    *out = torch::stack(all);
+    return Status::Ok();
+  };
+  RETURN_IF_ERROR(stack_optional(&Sample::stereo_T, "a stereo frame", &b.stereo_T));
+  RETURN_IF_ERROR(stack_optional(&Sample::depth_gt, "depth ground truth", &b.depth_gt));
   for (size_t s = 0; s < samples[0].target_pyramid.size(); ++s) {
     std::vector<torch::Tensor> level;
     for (const auto& x : samples) level.push_back(x.target_pyramid[s]);

@@ -119,6 +119,12 @@ TEST_F(StereoFrameTest, TransformExplainsTheTargetFlippedOrNot) {
     ASSERT_TRUE(batch.ok()) << batch.status();
     ASSERT_EQ(batch->stereo_T.sizes(), (std::vector<int64_t>{2, 4, 4}));
     EXPECT_TRUE(torch::equal(batch->stereo_T[1], samples[1].stereo_T));
+    // A sample without the stereo frame does not join a batch of samples with it.
+    Sample mono = samples[1];
+    mono.stereo_T = torch::Tensor();
+    auto mixed = Collate({samples[0], mono});
+    EXPECT_EQ(mixed.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(mixed.status().message().find("a stereo frame, some not"), std::string::npos) << mixed.status();
   }
 }
 
