@@ -261,8 +261,19 @@ class AdversarialMode : public TrainingMode {
   }
 
   // The perturbed network inputs (B, F, 3, H, W); see step 2 above. *from_current: samples
-  // the current generator perturbed; *delta_rms: RMS of Ĩ − x per element over the batch.
+  // the current generator perturbed; *delta_rms: RMS of Ĩ − x per element of the perturbed
+  // frames. The stereo frame, which no network sees, stays as it is.
   torch::Tensor Perturb(const torch::Tensor& inputs, int* from_current, double* delta_rms) {
+    std::vector<int64_t> seen;
+    for (size_t i = 0; i < c_.frame_ids.size(); ++i) {
+      if (c_.frame_ids[i] != kStereoFrameId) seen.push_back(static_cast<int64_t>(i));
+    }
+    if (static_cast<int64_t>(seen.size()) == inputs.size(1)) return PerturbFrames(inputs, from_current, delta_rms);
+    const auto keep = torch::tensor(seen, torch::kLong).to(inputs.device());
+    return inputs.index_copy(1, keep, PerturbFrames(inputs.index_select(1, keep), from_current, delta_rms));
+  }
+
+  torch::Tensor PerturbFrames(const torch::Tensor& inputs, int* from_current, double* delta_rms) {
     const int64_t B = inputs.size(0), F = inputs.size(1);
     std::vector<int> owner(static_cast<size_t>(B), -1);  // -1: current generator
     if (parts_.buffer && history_.size() > 0) {

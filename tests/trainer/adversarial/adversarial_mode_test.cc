@@ -53,9 +53,9 @@ class AdversarialModeTest : public ::testing::Test {
     return c;
   }
 
-  static StatusOr<MonoDataset> Dataset(InputCorruption corruption = {}) {
+  static StatusOr<MonoDataset> Dataset(InputCorruption corruption = {}, std::vector<int> ids = DefaultFrameIds()) {
     ASSIGN_OR_RETURN(auto entries, kitti::ReadSplitFile(*dir_ / "train.txt"));
-    ASSIGN_OR_RETURN(auto samples, KittiSamples(*dir_ / "data", entries, DefaultFrameIds()));
+    ASSIGN_OR_RETURN(auto samples, KittiSamples(*dir_ / "data", entries, ids));
     DatasetOptions o;
     o.width = 64;
     o.height = 64;
@@ -63,8 +63,8 @@ class AdversarialModeTest : public ::testing::Test {
     return MonoDataset(std::move(samples), o);
   }
 
-  static Batch MakeBatch(size_t first) {
-    auto ds = Dataset();
+  static Batch MakeBatch(size_t first, std::vector<int> ids = DefaultFrameIds()) {
+    auto ds = Dataset({}, ids);
     EXPECT_TRUE(ds.ok()) << ds.status();
     auto a = ds->Get(first, 0), b = ds->Get(first + 1, 0);
     EXPECT_TRUE(a.ok() && b.ok());
@@ -86,12 +86,13 @@ class AdversarialModeTest : public ::testing::Test {
     return {DepthNet(a), PoseNet(18)};
   }
 
-  static std::unique_ptr<TrainingMode> MakeMode(const TrainConfig& c, const Nets& nets) {
+  static std::unique_ptr<TrainingMode> MakeMode(const TrainConfig& c, const Nets& nets,
+                                                std::vector<int> ids = DefaultFrameIds()) {
     ModeContext ctx;
     ctx.depth = nets.depth;
     ctx.pose = nets.pose;
     ctx.config = c;
-    ctx.frame_ids = DefaultFrameIds();
+    ctx.frame_ids = std::move(ids);
     auto mode = MakeTrainingMode(ctx);
     EXPECT_TRUE(mode.ok()) << mode.status();
     return mode.ok() ? std::move(*mode) : nullptr;
@@ -191,6 +192,30 @@ TEST_F(AdversarialModeTest, PoseWarmUpStepsMoveOnlyThePoseNetworkAndDelayTheRamp
   EXPECT_EQ(stats->extra.at("depth_frozen"), 0.0);
   EXPECT_NEAR(stats->extra.at("adv_weight"), 1.0 / 4, 1e-12) << "the ramp counts from the end of the warm-up";
   EXPECT_GT(sum_abs_change(snapshot(*nets.depth), depth1), 0.0);
+}
+
+// With the stereo frame: scat steps run, the adversarial ramp starts after the stereo warm-up,
+// and the perturbation keeps ‖Ĩ − x‖ = ε per perturbed frame. (That the stereo frame itself is
+// left unperturbed is not visible from outside the mode.)
+TEST_F(AdversarialModeTest, StereoWarmUpDelaysTheAdversarialRamp) {
+  const std::vector<int> ids = {0, -1, 1, kStereoFrameId};
+  TrainConfig c = Config("scat");
+  c.frame_ids = "0,-1,1,s";
+  c.stereo_warmup_steps = 2;
+  c.ramp_steps = 2;
+  ASSERT_TRUE(ValidateConfig(c).ok());
+  Nets nets = MakeNets(c);
+  auto mode = MakeMode(c, nets, ids);
+  ASSERT_NE(mode, nullptr);
+  const double weights[] = {0.0, 0.0, 0.5, 1.0};
+  for (int i = 0; i < 4; ++i) {
+    auto stats = mode->Step(MakeBatch(static_cast<size_t>(i % 4), ids));
+    ASSERT_TRUE(stats.ok()) << stats.status();
+    EXPECT_TRUE(std::isfinite(stats->extra.at("loss_adv")));
+    EXPECT_DOUBLE_EQ(stats->extra.at("stereo_warmup"), i < 2 ? 1.0 : 0.0);
+    EXPECT_NEAR(stats->extra.at("adv_weight"), weights[i], 1e-12) << "step " << i;
+    EXPECT_NEAR(stats->extra.at("delta_rms"), adversarial::EpsilonAt(135, 64, 64) / std::sqrt(3 * 64 * 64.0), 1e-3);
+  }
 }
 
 TEST_F(AdversarialModeTest, ScatStepsAreFiniteChangeTheGeneratorFillTheBufferAndLogCosines) {
