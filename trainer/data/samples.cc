@@ -17,6 +17,10 @@ namespace fs = std::filesystem;
 
 std::vector<int> DefaultFrameIds() { return {0, -1, 1}; }
 
+bool HasStereoFrame(const std::vector<int>& frame_ids) {
+  return std::find(frame_ids.begin(), frame_ids.end(), kStereoFrameId) != frame_ids.end();
+}
+
 namespace {
 
 Status CheckFrameIds(const std::vector<int>& ids) {
@@ -34,7 +38,7 @@ bool Exists(const std::string& p) {
 StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kitti::SplitEntry>& entries,
                                   const std::vector<int>& frame_ids, double stereo_baseline) {
   RETURN_IF_ERROR(CheckFrameIds(frame_ids));
-  const bool with_stereo = std::find(frame_ids.begin(), frame_ids.end(), kStereoFrameId) != frame_ids.end();
+  const bool with_stereo = HasStereoFrame(frame_ids);
   std::map<std::string, kitti::CamToCamCalibration> calibrations;  // by date
   auto camera_of = [&](const std::string& date, int camera) -> StatusOr<const kitti::RectifiedCamera*> {
     auto it = calibrations.find(date);
@@ -51,12 +55,13 @@ StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kit
   SampleList out;
   for (const auto& e : entries) {
     const std::string date = kitti::DateOfFolder(e.folder);
+    const char other_side = e.side == 'l' ? 'r' : 'l';
     ASSIGN_OR_RETURN(const kitti::RectifiedCamera* cam, camera_of(date, kitti::CameraOfSide(e.side)));
     SampleRef s;
     ASSIGN_OR_RETURN(s.intrinsics, kitti::NormalizedIntrinsicsOf(*cam));
     if (with_stereo) {
       // P_rect_0i[0][3] = fx · x_i of camera i in rectified camera-0 coordinates.
-      ASSIGN_OR_RETURN(const kitti::RectifiedCamera* other, camera_of(date, kitti::CameraOfSide(e.side == 'l' ? 'r' : 'l')));
+      ASSIGN_OR_RETURN(const kitti::RectifiedCamera* other, camera_of(date, kitti::CameraOfSide(other_side)));
       s.stereo_baseline_m = std::abs(cam->P_rect[3] / cam->P_rect[0] - other->P_rect[3] / other->P_rect[0]);
     }
     s.label = e.folder + " " + std::to_string(e.frame) + " " + e.side;
@@ -65,7 +70,7 @@ StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kit
     for (int id : frame_ids) {
       const bool stereo = id == kStereoFrameId;
       if (stereo) s.stereo_tx = e.side == 'l' ? -stereo_baseline : stereo_baseline;
-      std::string path = stereo ? kitti::ImagePath(root, e.folder, e.frame, e.side == 'l' ? 'r' : 'l')
+      std::string path = stereo ? kitti::ImagePath(root, e.folder, e.frame, other_side)
                                 : kitti::ImagePath(root, e.folder, e.frame + id, e.side);
       if (!Exists(path)) {
         if (id == 0) return NotFoundError("target frame of '" + s.label + "' not found: " + path);
@@ -104,9 +109,7 @@ StatusOr<NormalizedIntrinsics> ReadVideoIntrinsics(const std::string& path) {
 StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::string& intrinsics_path,
                                         const std::vector<int>& frame_ids) {
   RETURN_IF_ERROR(CheckFrameIds(frame_ids));
-  for (int id : frame_ids) {
-    if (id == kStereoFrameId) return InvalidArgumentError("a video folder has one camera: no stereo frame 's'");
-  }
+  if (HasStereoFrame(frame_ids)) return InvalidArgumentError("a video folder has one camera: no stereo frame 's'");
   ASSIGN_OR_RETURN(auto intrinsics, ReadVideoIntrinsics(intrinsics_path));
   std::vector<std::string> files;
   std::error_code ec;

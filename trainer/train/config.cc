@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <functional>
@@ -316,7 +315,7 @@ Status ValidateConfig(const TrainConfig& c) {
   if (c.stereo_warmup_steps > 0 && c.mode == "supervised") {
     return bad("train.stereo_warmup_steps is for the self-supervised modes, not supervised");
   }
-  if (c.stereo_warmup_steps > 0 && std::find(ids.begin(), ids.end(), kStereoFrameId) == ids.end()) {
+  if (c.stereo_warmup_steps > 0 && !HasStereoFrame(ids)) {
     return bad("train.stereo_warmup_steps needs the stereo frame 's' in data.frame_ids");
   }
   return Status::Ok();
@@ -418,7 +417,7 @@ StatusOr<std::vector<int>> ParseFrameIds(const std::string& text) {
   std::string item;
   while (std::getline(in, item, ',')) {
     if (item == "s") {
-      if (std::find(ids.begin(), ids.end(), kStereoFrameId) != ids.end()) {
+      if (HasStereoFrame(ids)) {
         return InvalidArgumentError("data.frame_ids names the stereo frame 's' twice");
       }
       ids.push_back(kStereoFrameId);
