@@ -21,6 +21,10 @@ bool HasStereoFrame(const std::vector<int>& frame_ids) {
   return std::find(frame_ids.begin(), frame_ids.end(), kStereoFrameId) != frame_ids.end();
 }
 
+bool HasTemporalSource(const std::vector<int>& frame_ids) {
+  return std::any_of(frame_ids.begin(), frame_ids.end(), [](int id) { return id != 0 && id != kStereoFrameId; });
+}
+
 namespace {
 
 Status CheckFrameIds(const std::vector<int>& ids) {

@@ -58,6 +58,10 @@ constexpr int kStereoFrameId = std::numeric_limits<int>::max();
 // Whether `frame_ids` names the stereo frame.
 bool HasStereoFrame(const std::vector<int>& frame_ids);
 
+// Whether `frame_ids` names a temporal source (an offset other than 0), the frames whose
+// relative pose the pose network predicts.
+bool HasTemporalSource(const std::vector<int>& frame_ids);
+
 // Monodepth2's stereo transform: the baseline in the network's depth units. Its 0.1 for
 // KITTI's 0.54 m makes one unit 5.4 m (Monodepth2's STEREO_SCALE_FACTOR).
 constexpr double kDefaultStereoBaseline = 0.1;

@@ -90,7 +90,7 @@ class AdversarialMode : public TrainingMode {
         history_(c_.config.buffer_size) {
     if (c_.config.channels_last) {
       ToChannelsLast(*c_.depth);
-      ToChannelsLast(*c_.pose);
+      if (c_.pose) ToChannelsLast(*c_.pose);
     }
     spdlog::info("{} mode: epsilon {:.2f} at {}x{} ({} at 640x192), kappa {}, buffer {}, projection {}, ramp {}", c_.config.mode,
                  epsilon_, c_.config.width, c_.config.height, c_.config.epsilon, EffectiveKappa(c_.config), parts_.buffer,
@@ -103,7 +103,7 @@ class AdversarialMode : public TrainingMode {
     StepStats stats;
     try {
       c_.depth->train();
-      c_.pose->train();
+      if (c_.pose) c_.pose->train();
       const auto t0 = std::chrono::steady_clock::now();
       const bool stereo_warmup = step_ < c_.config.stereo_warmup_steps;
       if (c_.config.stereo_warmup_steps > 0) stats.extra["stereo_warmup"] = stereo_warmup ? 1.0 : 0.0;

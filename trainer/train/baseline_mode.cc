@@ -20,7 +20,7 @@ class BaselineMode : public TrainingMode {
         adam_(NetworkParameters(c_.depth, c_.pose), torch::optim::AdamOptions(c_.config.learning_rate)) {
     if (c_.config.channels_last) {
       ToChannelsLast(*c_.depth);
-      ToChannelsLast(*c_.pose);
+      if (c_.pose) ToChannelsLast(*c_.pose);
     }
   }
 
@@ -30,7 +30,7 @@ class BaselineMode : public TrainingMode {
     StepStats stats;
     try {
       c_.depth->train();
-      c_.pose->train();
+      if (c_.pose) c_.pose->train();
       auto t0 = std::chrono::steady_clock::now();
       const bool stereo_warmup = steps_ < c_.config.stereo_warmup_steps;
       auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,

@@ -318,7 +318,15 @@ Status ValidateConfig(const TrainConfig& c) {
   if (c.stereo_warmup_steps > 0 && !HasStereoFrame(ids)) {
     return bad("train.stereo_warmup_steps needs the stereo frame 's' in data.frame_ids");
   }
+  if (c.freeze_depth_steps > 0 && !TrainsPoseNetwork(c, ids)) {
+    return bad("train.freeze_depth_steps trains only the pose network, and this run has none (mode supervised, or no "
+               "temporal frame in data.frame_ids)");
+  }
   return Status::Ok();
+}
+
+bool TrainsPoseNetwork(const TrainConfig& config, const std::vector<int>& frame_ids) {
+  return config.mode != "supervised" && HasTemporalSource(frame_ids);
 }
 
 nlohmann::json ConfigToJson(const TrainConfig& config) {

@@ -150,4 +150,9 @@ nlohmann::json AdversarialSummary(const TrainConfig& config);
 // The parsed frame ids ("0,-1,1" → {0, −1, 1}; "s" → kStereoFrameId, at most once).
 StatusOr<std::vector<int>> ParseFrameIds(const std::string& text);
 
+// Whether the run has a pose network: a self-supervised mode with a temporal source in
+// `frame_ids`. Mode supervised and stereo-only runs ("0,s") build none, and their
+// checkpoints hold none (metadata has_pose false).
+bool TrainsPoseNetwork(const TrainConfig& config, const std::vector<int>& frame_ids);
+
 }  // namespace scat::train

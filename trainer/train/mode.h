@@ -30,7 +30,7 @@ namespace scat::train {
 
 struct ModeContext {
   DepthNet depth{nullptr};
-  PoseNet pose{nullptr};
+  PoseNet pose{nullptr};  // empty when the run has none (TrainsPoseNetwork)
   TrainConfig config;
   std::vector<int> frame_ids;
   torch::Device device = torch::kCPU;

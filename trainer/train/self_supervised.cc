@@ -49,6 +49,7 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
 
 std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose) {
   auto params = depth->parameters();
+  if (!pose) return params;
   for (auto& p : pose->parameters()) params.push_back(p);
   return params;
 }

@@ -43,7 +43,7 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
                                            torch::MemoryFormat format = torch::MemoryFormat::Contiguous,
                                            bool stereo_warmup = false);
 
-// θ: the depth network's parameters, then the pose network's.
+// θ: the depth network's parameters, then the pose network's (none when `pose` is empty).
 std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose);
 
 // Makes every 4-D parameter and buffer of `module` channels-last (in place).

@@ -2,8 +2,9 @@
 // PNGs; any KITTI-layout set with proj_depth/groundtruth). For each decoder scale the
 // disparity is upsampled to full resolution, turned into depth (DispToDepth with
 // model.min_depth/max_depth) and compared with loss::ScaleInvariantLogLoss (λ =
-// loss.silog_lambda); the loss is the mean over scales. Adam over the depth network only (the
-// pose network is left as it is, so a later self-supervised stage starts it fresh).
+// loss.silog_lambda); the loss is the mean over scales. Adam over the depth network only: the
+// trainer builds no pose network for this mode (TrainsPoseNetwork), so its checkpoints hold
+// none and a later self-supervised stage starts one fresh.
 //
 // It exists to give the from-scratch default model a depth prior fast on synthetic data
 // before self-supervised fine-tuning on real frames (scripts/train-default.sh).

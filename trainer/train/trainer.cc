@@ -182,16 +182,17 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   const Architecture arch = ArchitectureOf(config);
   RETURN_IF_ERROR(arch.Validate());
   t->depth_ = DepthNet(arch);
-  t->pose_ = PoseNet(config.num_layers);
+  if (TrainsPoseNetwork(config, t->frame_ids_)) t->pose_ = PoseNet(config.num_layers);
   if (!config.init_checkpoint.empty()) {
     ASSIGN_OR_RETURN(auto bundle, LoadModel(config.init_checkpoint, torch::kCPU));
     RETURN_IF_ERROR(LoadState(*t->depth_, CollectState(*bundle.depth, "depth."), "depth."));
-    if (bundle.pose) RETURN_IF_ERROR(LoadState(*t->pose_, CollectState(*bundle.pose, "pose."), "pose."));
+    const bool pose_loaded = bundle.pose && t->pose_;
+    if (pose_loaded) RETURN_IF_ERROR(LoadState(*t->pose_, CollectState(*bundle.pose, "pose."), "pose."));
     spdlog::info("initialised from {} ({}{})", config.init_checkpoint, bundle.metadata.training_mode,
-                 bundle.pose ? "" : ", pose network fresh");
+                 !t->pose_ ? "" : pose_loaded ? ", with its pose network" : ", pose network fresh");
   }
   t->depth_->to(t->device_);
-  t->pose_->to(t->device_);
+  if (t->pose_) t->pose_->to(t->device_);
 
   ModeContext ctx;
   ctx.depth = t->depth_;
@@ -302,7 +303,7 @@ Status Trainer::Resume() {
   }
   // Each LoadState checks all its tensors before copying any; a failure here ends the run.
   RETURN_IF_ERROR(LoadState(*depth_, ckpt.tensors, "depth."));
-  RETURN_IF_ERROR(LoadState(*pose_, ckpt.tensors, "pose."));
+  if (pose_) RETURN_IF_ERROR(LoadState(*pose_, ckpt.tensors, "pose."));
   RETURN_IF_ERROR(mode_->LoadState(train_state));
   if (rng.defined()) SetRngState(rng);
   epoch_ = resume.value("epoch", int64_t{0});

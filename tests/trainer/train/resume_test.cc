@@ -157,5 +157,45 @@ TEST_F(ResumeTest, AFreshRunRefusesAnOccupiedFolderAndATruncatedCheckpointIsRefu
   EXPECT_EQ(fs::file_size(d + "/last.ckpt"), size / 2);
 }
 
+// Stereo-only and supervised runs have no pose network: none is trained, saved or resumed,
+// and freezing the depth network for it is refused.
+TEST_F(ResumeTest, RunsWithoutTemporalSourcesHoldNoPoseNetwork) {
+  auto pose_tensors = [](const std::string& path) {
+    auto c = ReadCheckpoint(path);
+    EXPECT_TRUE(c.ok()) << c.status();
+    int n = 0, depth = 0;
+    for (const auto& [name, t] : c->tensors) {
+      n += name.rfind("pose.", 0) == 0;
+      depth += name.rfind("depth.", 0) == 0;
+    }
+    EXPECT_GT(depth, 100) << path;
+    EXPECT_EQ(c->metadata.has_pose, n > 0) << path;
+    return n;
+  };
+  const std::string s = *dir_ / "stereo_only", sup = *dir_ / "supervised";
+  auto stereo = testing::Exec(Bin("scat-train") + Args(s) + " --set data.frame_ids=0,s --set train.max_steps=2");
+  ASSERT_EQ(stereo.code, 0) << stereo.output;
+  EXPECT_EQ(pose_tensors(s + "/last.ckpt"), 0);
+  auto resumed = testing::Exec(Bin("scat-train") + " --resume --output " + s + " --set train.max_steps=3");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_EQ(StepOf(s + "/last.ckpt"), 3);
+  EXPECT_EQ(pose_tensors(s + "/last.ckpt"), 0);
+
+  auto supervised = testing::Exec(Bin("scat-train") + Args(sup) + " --set train.mode=supervised --set train.max_steps=1");
+  ASSERT_EQ(supervised.code, 0) << supervised.output;
+  EXPECT_EQ(pose_tensors(sup + "/last.ckpt"), 0);
+  // Fine-tuning from it with temporal frames starts a fresh pose network.
+  auto fine = testing::Exec(Bin("scat-train") + Args(*dir_ / "fine") + " --set train.max_steps=1 --set model.init_checkpoint=" +
+                            sup + "/last.ckpt");
+  ASSERT_EQ(fine.code, 0) << fine.output;
+  EXPECT_NE(fine.output.find("pose network fresh"), std::string::npos) << fine.output;
+  EXPECT_GT(pose_tensors((*dir_ / "fine") + "/last.ckpt"), 50);
+
+  auto frozen = testing::Exec(Bin("scat-train") + Args(*dir_ / "frozen") + " --set data.frame_ids=0,s --set train.freeze_depth_steps=5");
+  EXPECT_EQ(frozen.code, 2) << frozen.output;
+  EXPECT_NE(frozen.output.find("train.freeze_depth_steps trains only the pose network, and this run has none"), std::string::npos)
+      << frozen.output;
+}
+
 }  // namespace
 }  // namespace scat::train
