@@ -102,7 +102,7 @@ class AdversarialMode : public TrainingMode {
   StatusOr<StepStats> Step(const Batch& batch) override {
     StepStats stats;
     try {
-      c_.depth->train();
+      PrepareDepthNetwork(c_.depth, c_.config, step_ < c_.config.freeze_depth_steps);
       if (c_.pose) c_.pose->train();
       const auto t0 = std::chrono::steady_clock::now();
       const bool stereo_warmup = step_ < c_.config.stereo_warmup_steps;

@@ -29,7 +29,8 @@ class BaselineMode : public TrainingMode {
   StatusOr<StepStats> Step(const Batch& batch) override {
     StepStats stats;
     try {
-      c_.depth->train();
+      const bool depth_frozen = steps_ < c_.config.freeze_depth_steps;
+      PrepareDepthNetwork(c_.depth, c_.config, depth_frozen);
       if (c_.pose) c_.pose->train();
       auto t0 = std::chrono::steady_clock::now();
       const bool stereo_warmup = steps_ < c_.config.stereo_warmup_steps;
@@ -43,7 +44,6 @@ class BaselineMode : public TrainingMode {
       out.loss.total.backward();
       stats.backward_s = SecondsSince(t1);
       auto t2 = std::chrono::steady_clock::now();
-      const bool depth_frozen = steps_ < c_.config.freeze_depth_steps;
       if (depth_frozen) DropGradients(*c_.depth);
       adam_.step();
       ++steps_;
@@ -83,6 +83,14 @@ class BaselineMode : public TrainingMode {
 };
 
 }  // namespace
+
+void PrepareDepthNetwork(DepthNet& depth, const TrainConfig& config, bool frozen) {
+  depth->train(!frozen);
+  if (frozen || !config.freeze_batchnorm) return;
+  for (const auto& m : depth->modules(/*include_self=*/false)) {
+    if (m->as<torch::nn::BatchNorm2d>() != nullptr) m->eval();
+  }
+}
 
 loss::MonodepthLossOptions LossOptionsOf(const TrainConfig& c) {
   loss::MonodepthLossOptions o;

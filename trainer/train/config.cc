@@ -65,12 +65,16 @@ const std::vector<Binding>& Bindings() {
       Bind("train.num_workers", &TrainConfig::num_workers, "data-loading threads"),
       Bind("train.prefetch_batches", &TrainConfig::prefetch_batches, "batches prepared ahead of the training step"),
       Bind("train.channels_last", &TrainConfig::channels_last, "keep weights and activations channels-last (NHWC)"),
-      Bind("train.freeze_depth_steps", &TrainConfig::freeze_depth_steps, "train only the pose network for the first N steps (fine-tuning a pretrained depth network); ada/scat run only the clean branch then, and their ramp starts after"),
+      Bind("train.freeze_depth_steps", &TrainConfig::freeze_depth_steps, "train only the pose network for the first N steps (fine-tuning a pretrained depth network; its weights and batch-norm statistics stay as they are); ada/scat run only the clean branch then, and their ramp starts after"),
       Bind("train.stereo_warmup_steps", &TrainConfig::stereo_warmup_steps,
            "with the stereo frame 's': for the first N steps the depth network learns from the stereo source alone "
            "while the temporal sources train only the pose network (against the detached depth), so that the "
            "baseline sets the depth scale (from scratch, mono + stereo otherwise settles on the pose network's "
            "first, near-zero scale); 0 = off"),
+      Bind("train.freeze_batchnorm", &TrainConfig::freeze_batchnorm,
+           "keep the depth network's batch-norm layers in inference mode: they normalise with the statistics the "
+           "network arrived with and keep them (their scale and shift still train); for fine-tuning on a small set, "
+           "whose batch statistics would otherwise replace the pre-training's"),
       Bind("loss.num_scales", &TrainConfig::num_scales, "decoder scales in the loss (1-4)"),
       Bind("loss.automask", &TrainConfig::automask, "auto-masking of static pixels (identity reprojection)"),
       Bind("loss.smoothness_weight", &TrainConfig::smoothness_weight, "edge-aware smoothness weight (divided by 2^scale)"),

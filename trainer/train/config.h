@@ -59,6 +59,7 @@ struct TrainConfig {
   bool channels_last = false;  // NHWC weights and activations (oneDNN's fast layout on CPU)
   int64_t freeze_depth_steps = 0;  // update only the pose network for this many steps (ada/scat: clean branch only)
   int64_t stereo_warmup_steps = 0;  // with frame 's': depth from the stereo source alone for N steps (self_supervised.h)
+  bool freeze_batchnorm = false;  // the depth network's batch-norm layers in inference mode (statistics kept)
 
   // loss.*
   int num_scales = 4;

@@ -63,6 +63,12 @@ class TrainingMode {
   }
 };
 
+// Puts the depth network in the state for one training step: training mode, except in
+// inference mode while it is frozen (train.freeze_depth_steps: its batch-norm statistics
+// stay as they are, like its weights) and, with train.freeze_batchnorm, its batch-norm layers
+// always in inference mode.
+void PrepareDepthNetwork(DepthNet& depth, const TrainConfig& config, bool frozen);
+
 // Undefined gradients for every parameter of `m`: Adam leaves those parameters and their
 // moments alone (train.freeze_depth_steps).
 inline void DropGradients(torch::nn::Module& m) {

@@ -36,7 +36,7 @@ class SupervisedMode : public TrainingMode {
     if (!batch.depth_gt.defined()) return FailedPreconditionError("supervised mode needs depth ground truth in the batch");
     StepStats stats;
     try {
-      c_.depth->train();
+      PrepareDepthNetwork(c_.depth, c_.config, /*frozen=*/false);
       const auto t0 = std::chrono::steady_clock::now();
       const auto disparities = c_.depth->forward(batch.frames_aug.select(1, 0).contiguous(format_));
       const int64_t H = batch.depth_gt.size(2), W = batch.depth_gt.size(3);

@@ -1,4 +1,5 @@
-// The da / ada / scat training modes on a tiny TinyCity set (64x64, R18, one thread): the
+// The da / ada / scat training modes on a tiny TinyCity set (64x64, R18, one thread), and
+// the baseline step's depth and batch-norm freezes: the
 // generator ascends, a scat run is finite, changes the generator, fills the buffer and logs
 // a cosine per step; ada has no buffer, no projection and no ramp; the state round-trips;
 // da corrupts the network inputs only; scat-train writes the histogram and the metadata.
@@ -169,14 +170,8 @@ TEST_F(AdversarialModeTest, PoseWarmUpStepsMoveOnlyThePoseNetworkAndDelayTheRamp
     EXPECT_DOUBLE_EQ(stats->loss, stats->extra.at("loss_clean"));
   }
   const NamedTensors depth1 = snapshot(*nets.depth), pose1 = snapshot(*nets.pose);
-  // Batch-norm running statistics move in train mode; the weights must not.
-  double weight_change = 0;
-  for (size_t i = 0; i < depth0.size(); ++i) {
-    if (depth0[i].first.find("running") == std::string::npos && depth0[i].first.find("num_batches") == std::string::npos) {
-      weight_change += (depth1[i].second - depth0[i].second).abs().sum().item<double>();
-    }
-  }
-  EXPECT_EQ(weight_change, 0.0);
+  // Neither the weights nor the batch-norm statistics of the frozen depth network move.
+  EXPECT_EQ(sum_abs_change(depth1, depth0), 0.0);
   EXPECT_GT(sum_abs_change(pose1, pose0), 0.0);
   const auto state1 = State(*mode);
   for (const auto& [n, t] : state0) {
@@ -192,6 +187,59 @@ TEST_F(AdversarialModeTest, PoseWarmUpStepsMoveOnlyThePoseNetworkAndDelayTheRamp
   EXPECT_EQ(stats->extra.at("depth_frozen"), 0.0);
   EXPECT_NEAR(stats->extra.at("adv_weight"), 1.0 / 4, 1e-12) << "the ramp counts from the end of the warm-up";
   EXPECT_GT(sum_abs_change(snapshot(*nets.depth), depth1), 0.0);
+}
+
+// The baseline step's freezes: while train.freeze_depth_steps lasts, nothing of the depth
+// network moves, its batch-norm statistics included; with train.freeze_batchnorm its
+// statistics never move but its weights (batch-norm scale and shift included) train.
+TEST_F(AdversarialModeTest, FrozenDepthAndFrozenBatchNormKeepTheStatistics) {
+  auto snapshot = [](const torch::nn::Module& m) {
+    std::map<std::string, torch::Tensor> out;
+    for (const auto& [n, t] : CollectState(m, "")) out[n] = t.clone();
+    return out;
+  };
+  auto is_statistic = [](const std::string& n) {
+    return n.find("running_") != std::string::npos || n.find("num_batches_tracked") != std::string::npos;
+  };
+  // Changed tensors of the depth network: {statistics, weights}.
+  auto changed = [&](const std::map<std::string, torch::Tensor>& a, const std::map<std::string, torch::Tensor>& b) {
+    std::pair<int, int> n{0, 0};
+    for (const auto& [name, t] : a) {
+      if (torch::equal(t, b.at(name))) continue;
+      (is_statistic(name) ? n.first : n.second)++;
+    }
+    return n;
+  };
+
+  TrainConfig c = Config("baseline");
+  c.freeze_depth_steps = 1;
+  Nets nets = MakeNets(c);
+  auto mode = MakeMode(c, nets);
+  ASSERT_NE(mode, nullptr);
+  auto d0 = snapshot(*nets.depth);
+  int statistics = 0;
+  for (const auto& [name, t] : d0) statistics += is_statistic(name);
+  const int weights = static_cast<int>(d0.size()) - statistics;
+  ASSERT_EQ(statistics, 3 * 20) << "R18: 20 batch-norm layers";
+  ASSERT_TRUE(mode->Step(MakeBatch(0)).ok());
+  auto d1 = snapshot(*nets.depth);
+  EXPECT_EQ(changed(d0, d1), std::make_pair(0, 0)) << "frozen step";
+  ASSERT_TRUE(mode->Step(MakeBatch(1)).ok());
+  auto [stats_moved, weights_moved] = changed(d1, snapshot(*nets.depth));
+  EXPECT_EQ(stats_moved, statistics) << "an unfrozen step updates the batch-norm statistics";
+  EXPECT_EQ(weights_moved, weights);
+
+  c.freeze_depth_steps = 0;
+  c.freeze_batchnorm = true;
+  Nets fixed = MakeNets(c);
+  auto bn_mode = MakeMode(c, fixed);
+  ASSERT_NE(bn_mode, nullptr);
+  const auto f0 = snapshot(*fixed.depth);
+  for (int i = 0; i < 2; ++i) ASSERT_TRUE(bn_mode->Step(MakeBatch(static_cast<size_t>(i))).ok());
+  const auto f1 = snapshot(*fixed.depth);
+  auto [fixed_stats, fixed_weights] = changed(f0, f1);
+  EXPECT_EQ(fixed_stats, 0);
+  EXPECT_EQ(fixed_weights, weights);
 }
 
 // With the stereo frame: scat steps run, the adversarial ramp starts after the stereo warm-up,
