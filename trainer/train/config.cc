@@ -1,8 +1,10 @@
 #include "trainer/train/config.h"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <set>
@@ -327,6 +329,16 @@ Status ValidateConfig(const TrainConfig& c) {
                "temporal frame in data.frame_ids)");
   }
   return Status::Ok();
+}
+
+std::string ScheduleWarning(const TrainConfig& config, int64_t batches_per_epoch, int64_t total_steps) {
+  const int64_t decay_steps = batches_per_epoch * config.scheduler_step_epochs;
+  if (!(config.scheduler_gamma < 1) || decay_steps >= 1000 || total_steps <= 3 * decay_steps) return "";
+  return fmt::format(
+      "train.scheduler_step_epochs {} is {} steps at {} batches per epoch: the learning rate falls {:g}x every {} steps, to "
+      "{:.3g} of its start by step {} of {}; raise train.scheduler_step_epochs for a small training set",
+      config.scheduler_step_epochs, decay_steps, batches_per_epoch, 1 / config.scheduler_gamma, decay_steps,
+      std::pow(config.scheduler_gamma, 3), 3 * decay_steps, total_steps);
 }
 
 bool TrainsPoseNetwork(const TrainConfig& config, const std::vector<int>& frame_ids) {

@@ -151,6 +151,11 @@ nlohmann::json AdversarialSummary(const TrainConfig& config);
 // The parsed frame ids ("0,-1,1" → {0, −1, 1}; "s" → kStereoFrameId, at most once).
 StatusOr<std::vector<int>> ParseFrameIds(const std::string& text);
 
+// A warning when the step schedule would take the learning rate below 1/1000 of its start
+// early in the run (a small training set makes epochs, and so the schedule, short: 8 samples
+// in batches of 4 decay it 10x every 30 steps); empty otherwise.
+std::string ScheduleWarning(const TrainConfig& config, int64_t batches_per_epoch, int64_t total_steps);
+
 // Whether the run has a pose network: a self-supervised mode with a temporal source in
 // `frame_ids`. Mode supervised and stereo-only runs ("0,s") build none, and their
 // checkpoints hold none (metadata has_pose false).

@@ -153,8 +153,7 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
     t->depth_scale_ = metres / config.stereo_baseline;
     spdlog::info("stereo frame: baseline {:.4f} m = {} depth units, so the checkpoints' depth_scale is {:.3f} m per unit",
                  metres, config.stereo_baseline, t->depth_scale_);
-    const bool temporal = std::any_of(t->frame_ids_.begin() + 1, t->frame_ids_.end(), [](int id) { return id != kStereoFrameId; });
-    if (temporal && config.stereo_warmup_steps == 0 && config.init_checkpoint.empty()) {
+    if (HasTemporalSource(t->frame_ids_) && config.stereo_warmup_steps == 0 && config.init_checkpoint.empty()) {
       spdlog::warn("mono + stereo from scratch without train.stereo_warmup_steps: the depth tends to settle on the pose "
                    "network's scale, not the baseline's, and depth_scale would then be wrong (docs/training.md)");
     }
@@ -228,6 +227,8 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   lopt.prefetch_batches = config.prefetch_batches;
   lopt.seed = static_cast<uint64_t>(config.seed);
   t->loader_ = std::make_unique<DataLoader>(t->train_, lopt);
+  const std::string schedule = ScheduleWarning(config, t->loader_->batches_per_epoch(), t->total_steps());
+  if (!schedule.empty()) spdlog::warn("{}", schedule);
   return t;
 }
 

@@ -105,5 +105,35 @@ TEST(TrainConfigTest, FrameIds) {
   EXPECT_FALSE(ParseFrameIds("0,x").ok());
 }
 
+// The default schedule (10x every 15 epochs) on 8 samples in batches of 4: 30 steps a decay.
+TEST(TrainConfigTest, ScheduleWarningForShortEpochs) {
+  TrainConfig c;
+  EXPECT_EQ(ScheduleWarning(c, 2, 2000),
+            "train.scheduler_step_epochs 15 is 30 steps at 2 batches per epoch: the learning rate falls 10x every 30 steps, "
+            "to 0.001 of its start by step 90 of 2000; raise train.scheduler_step_epochs for a small training set");
+  EXPECT_EQ(ScheduleWarning(c, 2, 90), "") << "the run ends before the third decay";
+  EXPECT_EQ(ScheduleWarning(c, 220, 100000), "") << "TinyCity's 882 samples: 3300 steps a decay";
+  c.scheduler_gamma = 1;
+  EXPECT_EQ(ScheduleWarning(c, 2, 2000), "") << "no decay";
+  c.scheduler_gamma = 0.5;
+  c.scheduler_step_epochs = 100000;
+  EXPECT_EQ(ScheduleWarning(c, 2, 2000), "");
+}
+
+TEST(TrainConfigTest, PoseNetworkOnlyWithATemporalSource) {
+  TrainConfig c;
+  EXPECT_TRUE(TrainsPoseNetwork(c, {0, -1, 1}));
+  EXPECT_TRUE(TrainsPoseNetwork(c, {0, -1, 1, kStereoFrameId}));
+  EXPECT_FALSE(TrainsPoseNetwork(c, {0, kStereoFrameId}));
+  c.mode = "supervised";
+  EXPECT_FALSE(TrainsPoseNetwork(c, {0, -1, 1}));
+  c.mode = "baseline";
+  c.frame_ids = "0,s";
+  c.freeze_depth_steps = 10;
+  auto s = ValidateConfig(c);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("train.freeze_depth_steps trains only the pose network"), std::string::npos) << s;
+}
+
 }  // namespace
 }  // namespace scat::train
