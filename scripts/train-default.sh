@@ -11,10 +11,14 @@
 #   3. Stage 2 (when ../shared/data/kitti_raw_clip is there): self-supervised fine-tuning
 #      (baseline Monodepth2 losses) on the real KITTI frames whose targets are 11..18 (their
 #      neighbours are 10..19); the first STAGE2_FREEZE steps train only the (fresh) pose
-#      network so that it does not drag the depth network around. Frames 0..8 are never seen
-#      in training and are the real-road evaluation set.
-#      Stage 2 is kept only if it lowers abs_rel on the held-out real frames 0..8 (on
-#      2026-12-18 it raised it, 0.305 -> 0.336, and was dropped).
+#      network so that it does not drag the depth network around. The depth network's
+#      batch-norm statistics stay TinyCity's (train.freeze_batchnorm) and the learning rate
+#      does not decay (with 2 steps an epoch, the default schedule would cut it 10x every 30
+#      steps). Frames 0..8 are never seen in training and are the real-road evaluation set.
+#      Stage 2 is kept only if it lowers abs_rel on the held-out real frames 0..8. On
+#      2026-12-18 no setting did: the depth network, once it trains, moves away from the
+#      truth on the held-out frames (0.305 -> 0.44-0.84) and on its own training frames
+#      (0.285 -> 1.00) while the photometric loss falls (README, "The default model").
 #   4. Evaluation (scat-eval): TinyCity test split (exact depth) and the held-out real frames
 #      (Velodyne ground truth), next to the "median depth everywhere" baseline.
 #   5. Export (scat-export): no trainer state, no pose network, float16 weights (< 32 MB),
@@ -37,6 +41,7 @@ FRAMES=${FRAMES:-100}
 STAGE1_MIN=${STAGE1_MIN:-60}
 STAGE2_MIN=${STAGE2_MIN:-25}
 STAGE2_FREEZE=${STAGE2_FREEZE:-100}
+STAGE2_LR=${STAGE2_LR:-1e-5}
 BATCH=${BATCH:-4}
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
@@ -82,7 +87,8 @@ if [ -d "$CLIP/$DRIVE" ] && [ "$STAGE2_MIN" != 0 ]; then
   if [ ! -f "$S2/last.ckpt" ]; then
     "$BIN/scat-train" --data "$CLIP" --output "$S2" "${common[@]}" \
       --set data.train_split="$OUT/clip_train.txt" --set data.val_split=none \
-      --set model.init_checkpoint="$MODEL" --set train.learning_rate=5e-5 \
+      --set model.init_checkpoint="$MODEL" --set train.learning_rate="$STAGE2_LR" \
+      --set train.freeze_batchnorm=true --set train.scheduler_step_epochs=100000 \
       --set train.freeze_depth_steps="$STAGE2_FREEZE" --set train.time_limit_minutes="$STAGE2_MIN"
   fi
   # Keep stage 2 only when it helps on real roads: both candidates on the held-out real frames
