@@ -8,6 +8,7 @@
 #include "core/geometry/warp.h"
 #include "core/synth/scene.h"
 #include "tests/test_util.h"
+#include "tests/trainer/exact_depth_options.h"
 #include "trainer/data/dataset.h"
 #include "trainer/data/samples.h"
 #include "trainer/train/self_supervised.h"
@@ -91,13 +92,7 @@ TEST_F(StereoFrameTest, TransformExplainsTheTargetFlippedOrNot) {
   auto list = KittiSamples(Root(), {{kDrive, 1, 'l'}, {kDrive, 2, 'r'}}, kStereoIds, baseline);
   ASSERT_TRUE(list.ok()) << list.status();
   for (double flip : {0.0, 1.0}) {
-    DatasetOptions o;
-    o.width = 160;
-    o.height = 64;
-    o.load_depth_gt = true;
-    o.augment_options.flip_prob = flip;
-    o.augment_options.color_jitter_prob = 0.0;
-    MonoDataset ds(*list, o);
+    MonoDataset ds(*list, testing::ExactDepthOptions(160, 64, flip));
     std::vector<Sample> samples;
     for (size_t i = 0; i < 2; ++i) {
       auto s = ds.Get(i, 0);

@@ -11,6 +11,7 @@
 #include "core/loss/monodepth_loss.h"
 #include "core/synth/scene.h"
 #include "tests/test_util.h"
+#include "tests/trainer/exact_depth_options.h"
 #include "trainer/data/dataset.h"
 #include "trainer/data/samples.h"
 
@@ -51,13 +52,7 @@ TEST(LossSignalTest, TrueDepthAndMotionExplainTinyCityBatches) {
   ASSERT_TRUE(list.ok()) << list.status();
   ASSERT_EQ(list->samples.size(), 4u);
   for (double flip : {0.0, 1.0}) {
-    DatasetOptions o;
-    o.width = 192;
-    o.height = 64;
-    o.load_depth_gt = true;
-    o.augment_options.flip_prob = flip;
-    o.augment_options.color_jitter_prob = 0;
-    MonoDataset ds(*list, o);
+    MonoDataset ds(*list, testing::ExactDepthOptions(192, 64, flip));
     std::vector<Sample> samples;
     std::vector<torch::Tensor> motion[2];  // per temporal source, per sample
     for (size_t i = 0; i < ds.size(); ++i) {
