@@ -102,7 +102,8 @@ class AdversarialMode : public TrainingMode {
   StatusOr<StepStats> Step(const Batch& batch) override {
     StepStats stats;
     try {
-      PrepareDepthNetwork(c_.depth, c_.config, step_ < c_.config.freeze_depth_steps);
+      const bool depth_frozen = step_ < c_.config.freeze_depth_steps;
+      PrepareDepthNetwork(c_.depth, c_.config, depth_frozen);
       if (c_.pose) c_.pose->train();
       const auto t0 = std::chrono::steady_clock::now();
       const bool stereo_warmup = step_ < c_.config.stereo_warmup_steps;
@@ -115,7 +116,7 @@ class AdversarialMode : public TrainingMode {
       auto t1 = std::chrono::steady_clock::now();
       adam_.zero_grad();
       clean.loss.total.backward();
-      if (step_ < c_.config.freeze_depth_steps) return PoseWarmUpStep(clean, loss_clean, t1, stats);
+      if (depth_frozen) return PoseWarmUpStep(clean, loss_clean, t1, stats);
       clean = {};
       const adv::GradientList g_clean = Gradients(theta_);
       adam_.zero_grad();

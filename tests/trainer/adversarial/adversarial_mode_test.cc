@@ -99,6 +99,13 @@ class AdversarialModeTest : public ::testing::Test {
     return mode.ok() ? std::move(*mode) : nullptr;
   }
 
+  // A copy of a network's parameters and buffers, in CollectState's order.
+  static NamedTensors Snapshot(const torch::nn::Module& m) {
+    NamedTensors out;
+    for (const auto& [n, t] : CollectState(m, "")) out.emplace_back(n, t.clone());
+    return out;
+  }
+
   // Copies: CollectState hands out the live tensors.
   static std::map<std::string, torch::Tensor> State(const TrainingMode& mode) {
     NamedTensors s;
@@ -155,13 +162,8 @@ TEST_F(AdversarialModeTest, PoseWarmUpStepsMoveOnlyThePoseNetworkAndDelayTheRamp
     for (size_t i = 0; i < a.size(); ++i) d += (a[i].second - b[i].second).abs().sum().item<double>();
     return d;
   };
-  auto snapshot = [](const torch::nn::Module& m) {
-    NamedTensors out;
-    for (const auto& [n, t] : CollectState(m, "")) out.emplace_back(n, t.clone());
-    return out;
-  };
   const auto state0 = State(*mode);
-  const NamedTensors depth0 = snapshot(*nets.depth), pose0 = snapshot(*nets.pose);
+  const NamedTensors depth0 = Snapshot(*nets.depth), pose0 = Snapshot(*nets.pose);
   for (int i = 0; i < 2; ++i) {
     auto stats = mode->Step(MakeBatch(static_cast<size_t>(i)));
     ASSERT_TRUE(stats.ok()) << stats.status();
@@ -169,7 +171,7 @@ TEST_F(AdversarialModeTest, PoseWarmUpStepsMoveOnlyThePoseNetworkAndDelayTheRamp
     EXPECT_EQ(stats->extra.count("grad_cos"), 0u) << "no adversarial branch during the warm-up";
     EXPECT_DOUBLE_EQ(stats->loss, stats->extra.at("loss_clean"));
   }
-  const NamedTensors depth1 = snapshot(*nets.depth), pose1 = snapshot(*nets.pose);
+  const NamedTensors depth1 = Snapshot(*nets.depth), pose1 = Snapshot(*nets.pose);
   // Neither the weights nor the batch-norm statistics of the frozen depth network move.
   EXPECT_EQ(sum_abs_change(depth1, depth0), 0.0);
   EXPECT_GT(sum_abs_change(pose1, pose0), 0.0);
@@ -186,27 +188,23 @@ TEST_F(AdversarialModeTest, PoseWarmUpStepsMoveOnlyThePoseNetworkAndDelayTheRamp
   ASSERT_TRUE(stats.ok()) << stats.status();
   EXPECT_EQ(stats->extra.at("depth_frozen"), 0.0);
   EXPECT_NEAR(stats->extra.at("adv_weight"), 1.0 / 4, 1e-12) << "the ramp counts from the end of the warm-up";
-  EXPECT_GT(sum_abs_change(snapshot(*nets.depth), depth1), 0.0);
+  EXPECT_GT(sum_abs_change(Snapshot(*nets.depth), depth1), 0.0);
 }
 
 // The baseline step's freezes: while train.freeze_depth_steps lasts, nothing of the depth
 // network moves, its batch-norm statistics included; with train.freeze_batchnorm its
 // statistics never move but its weights (batch-norm scale and shift included) train.
 TEST_F(AdversarialModeTest, FrozenDepthAndFrozenBatchNormKeepTheStatistics) {
-  auto snapshot = [](const torch::nn::Module& m) {
-    std::map<std::string, torch::Tensor> out;
-    for (const auto& [n, t] : CollectState(m, "")) out[n] = t.clone();
-    return out;
-  };
   auto is_statistic = [](const std::string& n) {
     return n.find("running_") != std::string::npos || n.find("num_batches_tracked") != std::string::npos;
   };
   // Changed tensors of the depth network: {statistics, weights}.
-  auto changed = [&](const std::map<std::string, torch::Tensor>& a, const std::map<std::string, torch::Tensor>& b) {
+  auto changed = [&](const NamedTensors& a, const NamedTensors& b) {
     std::pair<int, int> n{0, 0};
-    for (const auto& [name, t] : a) {
-      if (torch::equal(t, b.at(name))) continue;
-      (is_statistic(name) ? n.first : n.second)++;
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].first, b[i].first);
+      if (torch::equal(a[i].second, b[i].second)) continue;
+      (is_statistic(a[i].first) ? n.first : n.second)++;
     }
     return n;
   };
@@ -216,16 +214,16 @@ TEST_F(AdversarialModeTest, FrozenDepthAndFrozenBatchNormKeepTheStatistics) {
   Nets nets = MakeNets(c);
   auto mode = MakeMode(c, nets);
   ASSERT_NE(mode, nullptr);
-  auto d0 = snapshot(*nets.depth);
+  auto d0 = Snapshot(*nets.depth);
   int statistics = 0;
   for (const auto& [name, t] : d0) statistics += is_statistic(name);
   const int weights = static_cast<int>(d0.size()) - statistics;
   ASSERT_EQ(statistics, 3 * 20) << "R18: 20 batch-norm layers";
   ASSERT_TRUE(mode->Step(MakeBatch(0)).ok());
-  auto d1 = snapshot(*nets.depth);
+  auto d1 = Snapshot(*nets.depth);
   EXPECT_EQ(changed(d0, d1), std::make_pair(0, 0)) << "frozen step";
   ASSERT_TRUE(mode->Step(MakeBatch(1)).ok());
-  auto [stats_moved, weights_moved] = changed(d1, snapshot(*nets.depth));
+  auto [stats_moved, weights_moved] = changed(d1, Snapshot(*nets.depth));
   EXPECT_EQ(stats_moved, statistics) << "an unfrozen step updates the batch-norm statistics";
   EXPECT_EQ(weights_moved, weights);
 
@@ -234,9 +232,9 @@ TEST_F(AdversarialModeTest, FrozenDepthAndFrozenBatchNormKeepTheStatistics) {
   Nets fixed = MakeNets(c);
   auto bn_mode = MakeMode(c, fixed);
   ASSERT_NE(bn_mode, nullptr);
-  const auto f0 = snapshot(*fixed.depth);
+  const auto f0 = Snapshot(*fixed.depth);
   for (int i = 0; i < 2; ++i) ASSERT_TRUE(bn_mode->Step(MakeBatch(static_cast<size_t>(i))).ok());
-  const auto f1 = snapshot(*fixed.depth);
+  const auto f1 = Snapshot(*fixed.depth);
   auto [fixed_stats, fixed_weights] = changed(f0, f1);
   EXPECT_EQ(fixed_stats, 0);
   EXPECT_EQ(fixed_weights, weights);
