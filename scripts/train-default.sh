@@ -2,31 +2,28 @@
 # Trains the shipped default model, models/default.ckpt, from nothing on this machine
 # (2 CPU cores) within about two hours:
 #
-#   1. TinyCity: render a synthetic street set at the training size (scat-synth).
-#   2. Stage 1: supervised depth pre-training on it (scat-train mode `supervised`: the
-#      scale-invariant log loss against TinyCity's exact depth), best checkpoint by validation
-#      abs_rel on TinyCity's validation drives. From scratch (no ImageNet weights here),
-#      self-supervised learning alone moved the loss very little in 40 minutes on 2 cores
-#      (docs/training.md); exact synthetic depth gives the network its depth prior quickly.
-#   3. Stage 2 (when ../shared/data/kitti_raw_clip is there): self-supervised fine-tuning
-#      (baseline Monodepth2 losses) on the real KITTI frames whose targets are 11..18 (their
-#      neighbours are 10..19); the first STAGE2_FREEZE steps train only the (fresh) pose
-#      network so that it does not drag the depth network around. The depth network's
-#      batch-norm statistics stay TinyCity's (train.freeze_batchnorm) and the learning rate
-#      does not decay (with 2 steps an epoch, the default schedule would cut it 10x every 30
-#      steps). Frames 0..8 are never seen in training and are the real-road evaluation set.
-#      Stage 2 is kept only if it lowers abs_rel on the held-out real frames 0..8. On
-#      2026-12-18 no setting did: the depth network, once it trains, moves away from the
-#      truth on the held-out frames (0.305 -> 0.44-0.84) and on its own training frames
-#      (0.285 -> 1.00) while the photometric loss falls (README, "The default model").
-#   4. Evaluation (scat-eval): TinyCity test split (exact depth) and the held-out real frames
-#      (Velodyne ground truth), next to the "median depth everywhere" baseline.
+#   1. TinyCity roads: render a synthetic set at the training size (scat-synth --preset
+#      road: 1-3 lanes each way, moving traffic with trucks and buses from 2 m, open
+#      roadsides, overpasses, camera height / pitch / roll and appearance randomised per
+#      drive; docs/tinycity.md).
+#   2. Stage 1: supervised depth training on it (scat-train mode `supervised`: the
+#      scale-invariant log loss against TinyCity's exact depth, lambda 0.85, which keeps a
+#      pull towards metres), with a stronger colour jitter than Monodepth2's (the renderer's
+#      colours are cleaner than any camera's); best checkpoint by validation abs_rel on
+#      TinyCity's validation drives. From scratch (no ImageNet weights here), self-supervised
+#      learning alone moved the loss very little in 40 minutes on 2 cores (docs/training.md);
+#      exact synthetic depth gives the network its depth prior quickly.
+#   3. Stage 2 (optional, STAGE2_MIN > 0, off by default): self-supervised fine-tuning on the
+#      real KITTI clip frames that are not evaluated (targets 16..18, neighbours 15..19). On
+#      2026-12-18 every setting tried made the model worse (README, "The default model").
+#   4. Evaluation (scat-eval): TinyCity test split (exact depth) and the real clip frames
+#      0..14 (Velodyne ground truth; never trained on), median-scaled and in metres, each
+#      with the near range (ground truth < 15 m), next to the constant-depth baseline.
 #   5. Export (scat-export): no trainer state, no pose network, float16 weights (< 32 MB),
 #      evaluations stored in the checkpoint's metadata.
 #
 #   scripts/train-default.sh            # defaults below; everything lands in out/default/
-#   STAGE1_MIN=60 STAGE2_MIN=20 scripts/train-default.sh
-#   STAGE2_MIN=0 scripts/train-default.sh   # TinyCity only (how the shipped model was made)
+#   STAGE1_MIN=60 scripts/train-default.sh
 # A finished stage leaves a `done` file in its run folder and is not run again; an
 # interrupted stage 1 is resumed.
 set -euo pipefail
@@ -36,10 +33,10 @@ BUILD_DIR=${BUILD_DIR:-build}
 OUT=${OUT:-out/default}
 W=${W:-320}
 H=${H:-96}
-SEQUENCES=${SEQUENCES:-12}
-FRAMES=${FRAMES:-100}
-STAGE1_MIN=${STAGE1_MIN:-60}
-STAGE2_MIN=${STAGE2_MIN:-25}
+SEQUENCES=${SEQUENCES:-60}
+FRAMES=${FRAMES:-40}
+STAGE1_MIN=${STAGE1_MIN:-95}
+STAGE2_MIN=${STAGE2_MIN:-0}
 STAGE2_FREEZE=${STAGE2_FREEZE:-100}
 STAGE2_LR=${STAGE2_LR:-1e-5}
 BATCH=${BATCH:-4}
@@ -49,7 +46,7 @@ DRIVE=2011_09_26/2011_09_26_drive_clip_sync
 if [ -z "${SKIP_BUILD:-}" ]; then
   bash scripts/setup.sh
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD_DIR" -j "$(nproc)" --target scat-synth scat-train scat-eval scat-export
+  cmake --build "$BUILD_DIR" -j "$(nproc)" --target scat-synth scat-train scat-eval scat-export scat-predict
 fi
 BIN="$BUILD_DIR/bin"
 mkdir -p "$OUT"
@@ -57,7 +54,7 @@ mkdir -p "$OUT"
 # 1. TinyCity.
 if [ ! -f "$OUT/tinycity/splits/train_files.txt" ]; then
   "$BIN/scat-synth" --output "$OUT/tinycity" --sequences "$SEQUENCES" --frames "$FRAMES" \
-    --width "$W" --height "$H" --seed 2026
+    --width "$W" --height "$H" --seed 2026 --preset road --no-stereo --test-fraction 0.1 --val-fraction 0.05
 fi
 
 common=(--set model.width="$W" --set model.height="$H" --set train.batch_size="$BATCH"
@@ -71,16 +68,18 @@ elif [ -f "$S1/last.ckpt" ]; then
   "$BIN/scat-train" --resume --output "$S1"  # Ctrl-C (exit 130) ends the script; rerun to resume
 else
   "$BIN/scat-train" --data "$OUT/tinycity" --output "$S1" "${common[@]}" --set train.mode=supervised \
-    --set train.time_limit_minutes="$STAGE1_MIN" --set data.val_max_images=60 \
-    --set output.checkpoint_every_steps=200
+    --set train.time_limit_minutes="$STAGE1_MIN" --set data.val_max_images=80 \
+    --set output.checkpoint_every_steps=200 --set augment.color_jitter_prob=0.8 \
+    --set augment.brightness=0.35 --set augment.contrast=0.35 --set augment.saturation=0.4 \
+    --set augment.hue=0.05
 fi
 touch "$S1/done"
 MODEL="$S1/best.ckpt"
 
 # 3. Stage 2 on the real clip.
 if [ -d "$CLIP/$DRIVE" ]; then
-  for f in $(seq 11 18); do echo "$DRIVE $f l"; done > "$OUT/clip_train.txt"
-  for f in $(seq 0 8); do echo "$DRIVE $f l"; done > "$OUT/clip_eval.txt"
+  for f in $(seq 16 18); do echo "$DRIVE $f l"; done > "$OUT/clip_train.txt"
+  for f in $(seq 0 14); do echo "$DRIVE $f l"; done > "$OUT/clip_eval.txt"
 fi
 if [ -d "$CLIP/$DRIVE" ] && [ "$STAGE2_MIN" != 0 ]; then
   S2="$OUT/stage2"
@@ -122,11 +121,22 @@ REPORT="$OUT/metrics.md"
     --split "$OUT/tinycity/splits/test_files.txt" --gt annotated --json "$OUT/tinycity_median.json"
   if [ -d "$CLIP/$DRIVE" ]; then
     echo
-    echo "## Real KITTI frames 0-8 of the clip (never trained on; Velodyne ground truth)"
+    echo "## Real KITTI frames 0-14 of the clip (never trained on; Velodyne ground truth)"
     "$BIN/scat-eval" --model models/default.ckpt --data "$CLIP" --split "$OUT/clip_eval.txt" \
       --gt velodyne --store --json "$OUT/clip_model.json"
     "$BIN/scat-eval" --baseline median --data "$CLIP" --split "$OUT/clip_eval.txt" \
       --gt velodyne --json "$OUT/clip_median.json"
+    echo
+    echo "## The same frames in metres (no median scaling: the served output)"
+    "$BIN/scat-eval" --model models/default.ckpt --data "$CLIP" --split "$OUT/clip_eval.txt" \
+      --gt velodyne --no-median-scaling --store --json "$OUT/clip_model_metric.json"
+    # Colour maps of real frames with near vehicles (the truck beside the car, the queue ahead).
+    mkdir -p "$OUT/colormaps"
+    for f in 0 5 10 14; do
+      ln -sf "$(realpath "$CLIP/$DRIVE/image_02/data/$(printf %010d "$f").png")" "$OUT/colormaps/clip_$f.png"
+    done
+    "$BIN/scat-predict" --model models/default.ckpt --input "$OUT/colormaps" --output "$OUT/colormaps/pred" \
+      --format color,npy > /dev/null
   fi
 } | tee "$REPORT"
 ls -l models/default.ckpt

@@ -44,7 +44,19 @@ int main(int argc, char** argv) {
   app.add_option("--split-sides", o.split_sides, "sides in train/val split files: l, or lr (needs --stereo)")
       ->capture_default_str()
       ->check(CLI::IsMember({"l", "lr"}));
+  std::string preset = "street";
+  app.add_option("--preset", preset,
+                 "street: the classic street canyon, static world; road: KITTI-like roads (1-3 lanes each way, "
+                 "moving traffic with trucks and buses, open roadsides, overpasses, camera mounting and "
+                 "appearance randomised per drive)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"street", "road"}));
+  float traffic = -1;
+  auto* traffic_opt = app.add_option("--traffic", traffic,
+                                     "moving-traffic multiplier (0 = static world; default 0 for street, 1 for road)");
   CLI11_PARSE(app, argc, argv);
+  if (preset == "road") s = synth::RoadPreset(s);
+  if (traffic_opt->count() > 0) s.traffic = traffic;
 
   auto r = synth::WriteTinyCity(o);
   if (!r.ok()) {

@@ -55,6 +55,9 @@ nlohmann::json PerImageJson(const eval::EvaluationResult& r) {
     e["folder"] = p.entry.folder;
     e["frame"] = p.entry.frame;
     e["side"] = std::string(1, p.entry.side);
+    e["scale"] = p.scale;
+    e["near_pixels"] = p.near_pixels;
+    if (p.near_pixels > 0) e["near"] = eval::ErrorsToJson(p.near);
     a.push_back(e);
   }
   return a;
@@ -120,6 +123,12 @@ int main(int argc, char** argv) {
           ->needs(model_opt);
   // KITTI-C's CE references are median-scaled errors.
   metric_opt->excludes(corr_opt);
+  double near_max_depth = 15;
+  app.add_option("--near-max-depth", near_max_depth,
+                 "also report the errors over ground truth below this depth, metres (the near range where "
+                 "obstacles are; 0 = off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 80.0));
   CLI11_PARSE(app, argc, argv);
   ConfigureTorchThreads();
   if (model.empty() && baseline.empty()) {
@@ -181,6 +190,7 @@ int main(int argc, char** argv) {
   eval::EvaluationOptions opts;
   opts.gt = *gt;
   opts.eigen.median_scaling = !no_median_scaling;
+  opts.eigen.near_max_depth = near_max_depth;
   opts.batch_size = batch;
   opts.max_images = max_images;
   opts.threads = threads;
@@ -215,6 +225,9 @@ int main(int argc, char** argv) {
   }
   md += "- time: " + Fixed(result->seconds, 2) + " s\n\n";
   md += result->ToMarkdown(name);
+  md += "\nScale (median gt / median prediction, per image): mean " + Fixed(result->scale.mean, 3) + ", std " +
+        Fixed(result->scale.stddev, 3) + " (cv " + Fixed(result->scale.cv, 3) + "), range " + Fixed(result->scale.min, 3) +
+        "-" + Fixed(result->scale.max, 3) + ".\n";
   if (rob) {
     md += "\n## Robustness (KITTI-C" + std::string(kittic.empty() ? ", corrupted on the fly" : ": " + kittic) +
           ")\n\nCE relative to " + (ce_reference.empty() ? "RoboDepth's MonoDepth2 R18" : "`" + ce_reference + "`") +
@@ -230,6 +243,7 @@ int main(int argc, char** argv) {
   j["data"] = data;
   j[estimator ? "model" : "baseline"] = estimator ? model : baseline;
   j["seconds"] = result->seconds;
+  j.update(result->RangesToJson());
   if (rob) j["robustness"] = rob->ToJson();
 
   Status s;

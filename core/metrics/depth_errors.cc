@@ -44,6 +44,12 @@ StatusOr<DepthErrors> ComputeDepthErrors(const std::vector<double>& gt, const st
 
 StatusOr<DepthErrors> EvaluateDisparity(const cv::Mat& gt, const cv::Mat& disparity,
                                         const EigenEvalOptions& o) {
+  ASSIGN_OR_RETURN(ImageDepthErrors e, EvaluateDisparityRanges(gt, disparity, o));
+  return e.all;
+}
+
+StatusOr<ImageDepthErrors> EvaluateDisparityRanges(const cv::Mat& gt, const cv::Mat& disparity,
+                                                   const EigenEvalOptions& o) {
   if (gt.empty() || disparity.empty()) return InvalidArgumentError("empty ground truth or disparity");
   if (gt.type() != CV_32F || disparity.type() != CV_32F)
     return InvalidArgumentError("ground truth and disparity must be CV_32F single-channel");
@@ -65,12 +71,22 @@ StatusOr<DepthErrors> EvaluateDisparity(const cv::Mat& gt, const cv::Mat& dispar
       }
     }
   if (g.empty()) return InvalidArgumentError("no valid ground-truth depth inside the evaluation mask");
-  if (o.median_scaling) {
-    const double ratio = Median(g) / Median(p);
-    for (double& v : p) v *= ratio;
-  }
+  ImageDepthErrors out;
+  out.scale = Median(g) / Median(p);
+  if (o.median_scaling)
+    for (double& v : p) v *= out.scale;
   for (double& v : p) v = std::min(std::max(v, o.min_depth), o.max_depth);
-  return ComputeDepthErrors(g, p);
+  ASSIGN_OR_RETURN(out.all, ComputeDepthErrors(g, p));
+  if (o.near_max_depth > 0) {
+    std::vector<double> gn, pn;
+    for (size_t i = 0; i < g.size(); ++i)
+      if (g[i] < o.near_max_depth) gn.push_back(g[i]), pn.push_back(p[i]);
+    out.near_pixels = static_cast<int>(gn.size());
+    if (!gn.empty()) {
+      ASSIGN_OR_RETURN(out.near, ComputeDepthErrors(gn, pn));
+    }
+  }
+  return out;
 }
 
 StatusOr<DepthErrors> MeanErrors(const std::vector<DepthErrors>& v) {

@@ -29,6 +29,21 @@ struct EigenEvalOptions {
   // Multiply predictions by median(gt) / median(pred) per image (monocular models).
   // Default: true.
   bool median_scaling = true;
+  // The near range: errors are also reported over the pixels whose ground truth is below
+  // this depth (metres), with the same scaling as the whole image; where obstacles are.
+  // 0 = off. Default: 15.
+  double near_max_depth = 15;
+};
+
+// One image's errors: over every valid pixel, over the near range, and the scale.
+struct ImageDepthErrors {
+  DepthErrors all;
+  // Valid only when near_pixels > 0.
+  DepthErrors near;
+  int near_pixels = 0;
+  // median(gt) / median(pred) over the valid pixels before any scaling: the factor median
+  // scaling applies, and how far a metric prediction is from metres.
+  double scale = 0;
 };
 
 // Errors between matched positive depths (no masking, scaling or clamping).
@@ -40,6 +55,9 @@ StatusOr<DepthErrors> ComputeDepthErrors(const std::vector<double>& gt, const st
 // or when no ground-truth pixel survives the mask.
 StatusOr<DepthErrors> EvaluateDisparity(const cv::Mat& gt, const cv::Mat& disparity,
                                         const EigenEvalOptions& options = {});
+// The same with the near range and the scale.
+StatusOr<ImageDepthErrors> EvaluateDisparityRanges(const cv::Mat& gt, const cv::Mat& disparity,
+                                                   const EigenEvalOptions& options = {});
 
 // Mean of per-image errors. INVALID_ARGUMENT when empty.
 StatusOr<DepthErrors> MeanErrors(const std::vector<DepthErrors>& per_image);

@@ -28,7 +28,7 @@ nlohmann::json SceneRecord(const Scene& s, uint64_t seed, bool stereo) {
   j["width"] = s.options.width;
   j["height"] = s.options.height;
   j["K"] = {{s.fx, 0, s.cx}, {0, s.fy, s.cy}, {0, 0, 1}};
-  j["camera_height_m"] = s.options.camera_height;
+  const CameraState& t0 = s.trajectory.front();
   j["lane_width_m"] = s.lane_w;
   j["parking_width_m"] = {s.park_w[0], s.park_w[1]};
   j["kerb_x_m"] = {s.edge_x[0], s.edge_x[1]};
@@ -36,6 +36,24 @@ nlohmann::json SceneRecord(const Scene& s, uint64_t seed, bool stereo) {
   j["kerb_height_m"] = s.kerb_h;
   j["buildings"] = {s.buildings[0].size(), s.buildings[1].size()};
   j["objects"] = s.objects.size();
+  j["lanes"] = {s.lanes[0], s.lanes[1]};
+  j["open_sides"] = {s.open[0], s.open[1]};
+  size_t moving = 0, large = 0, bridges = 0;
+  for (const Object& o : s.objects) {
+    moving += o.vz != 0 || o.follows;
+    large += o.kind == ObjectKind::kTruck || o.kind == ObjectKind::kBus;
+    bridges += o.kind == ObjectKind::kBridge;
+  }
+  j["moving_vehicles"] = moving;
+  j["trucks_and_buses"] = large;
+  j["overpasses"] = bridges;
+  j["camera_height_m"] = t0.y;
+  j["camera_pitch_deg"] = t0.pitch * 180.0 / 3.14159265358979;
+  j["camera_roll_deg"] = t0.roll * 180.0 / 3.14159265358979;
+  if (s.options.randomize_appearance)
+    j["appearance"] = {{"white_balance_rgb", {s.white_balance.x, s.white_balance.y, s.white_balance.z}},
+                       {"exposure", s.exposure}, {"contrast", s.contrast}, {"vignette", s.vignette},
+                       {"noise_sigma", s.noise_sigma}, {"blur_sigma_px", s.blur_sigma}};
   j["sun_direction_street"] = {s.sun_dir.x, s.sun_dir.y, s.sun_dir.z};
   j["sun_color"] = {s.sun_color.x, s.sun_color.y, s.sun_color.z};
   const auto& t = s.trajectory;

@@ -8,6 +8,10 @@ Vec3 BoxNormal(int axis, Vec3 d) {
   return V(0, 0, d.z > 0 ? -1.f : 1.f);
 }
 
+Aabb Box(float x0, float x1, float y0, float y1, float z0, float z1) {
+  return {V(std::min(x0, x1), std::min(y0, y1), std::min(z0, z1)), V(std::max(x0, x1), std::max(y0, y1), std::max(z0, z1))};
+}
+
 // The object's parts. kAny: any hit in (t_min, ∞) is enough (shadow rays), *hit is unused.
 template <bool kAny>
 bool Parts(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* hit) {
@@ -60,6 +64,47 @@ bool Parts(const Scene& s, int i, Vec3 o, Vec3 d, Vec3 inv_d, float t_min, Hit* 
       if (RayCylinderY(o, d, ob.center.x, ob.center.z, ob.width, 0, ob.length, t_min, t_max, &t, &n) &&
           take(Surface::kPole))
         return true;
+      break;
+    case ObjectKind::kTruck:
+    case ObjectKind::kBus: {
+      const float cx = ob.center.x, cz = ob.center.z, hw = ob.width * 0.5f, hl = ob.length * 0.5f;
+      const float h = ob.heading, front = cz + h * hl;
+      const bool truck = ob.kind == ObjectKind::kTruck;
+      Aabb parts[3];
+      Surface surf[3];
+      int np = 0;
+      if (truck) {
+        parts[np] = Box(cx - hw, cx + hw, 0.55f, ob.height, front - h * 2.3f, front), surf[np++] = Surface::kCarBody;
+        parts[np] = Box(cx - hw, cx + hw, 1.0f, ob.box.hi.y, cz - h * hl, front - h * 2.45f), surf[np++] = Surface::kCargo;
+        parts[np] = Box(cx - hw + 0.3f, cx + hw - 0.3f, 0.45f, 1.0f, cz - h * (hl - 0.3f), front - h * 2.3f),
+        surf[np++] = Surface::kCarBody;
+      } else {
+        parts[np] = Box(cx - hw, cx + hw, 0.3f, ob.height, cz - hl, cz + hl), surf[np++] = Surface::kCarBody;
+      }
+      for (int k = 0; k < np; ++k)
+        if (RayBox(o, inv_d, parts[k], t_min, t_max, &t, &ax)) {
+          n = BoxNormal(ax, d);
+          if (take(surf[k])) return true;
+        }
+      const float axles[3] = {front - h * (truck ? 1.4f : 2.6f), cz - h * (hl - (truck ? 1.3f : 3.0f)),
+                              cz - h * (hl - 2.6f)};
+      for (int k = 0; k < (truck ? 3 : 2); ++k)
+        if (RayCylinderX(o, d, 0.5f, axles[k], 0.5f, cx - hw + 0.05f, cx + hw - 0.05f, t_min, t_max, &t, &n) &&
+            take(Surface::kWheel))
+          return true;
+      break;
+    }
+    case ObjectKind::kBridge:
+    case ObjectKind::kPillar:
+    case ObjectKind::kHedge:
+    case ObjectKind::kFence:
+      if (RayBox(o, inv_d, ob.box, t_min, t_max, &t, &ax)) {
+        n = BoxNormal(ax, d);
+        const Surface k = ob.kind == ObjectKind::kHedge  ? Surface::kFoliage
+                          : ob.kind == ObjectKind::kFence ? Surface::kPole
+                                                          : Surface::kConcrete;
+        if (take(k)) return true;
+      }
       break;
     case ObjectKind::kBush:
       if (RayEllipsoid(o, d, V(ob.center.x, ob.width, ob.center.z), ob.length, 0.8f, t_min, t_max, &t, &n) &&

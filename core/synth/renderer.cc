@@ -1,5 +1,7 @@
 #include "core/synth/renderer.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <thread>
@@ -139,7 +141,8 @@ void TraceStatic(const Scene& s, Vec3 o, Vec3 d, Hit* h) {
       const float tp = (s.kerb_h - o.y) / d.y;
       const float xp = o.x + tp * d.x;
       if (side ? xp >= s.edge_x[1] : xp <= s.edge_x[0]) {
-        *h = {tp, V(0, 1, 0), Surface::kPavement, -1, side};
+        const bool grass = s.open[side] && (side ? xp > s.facade_x[1] : xp < s.facade_x[0]);
+        *h = {tp, V(0, 1, 0), grass ? Surface::kGrass : Surface::kPavement, -1, side};
       } else {
         const float tk = (s.edge_x[side] - o.x) / d.x;
         *h = {tk, V(side ? -1.f : 1.f, 0, 0), Surface::kKerb, -1, side};
@@ -250,6 +253,31 @@ void RenderRow(const Scene& s, const Camera& c, const TileLists& prim, const Til
     }
   }
 }
+// The camera's look (randomize_appearance): lens blur, contrast, vignetting and sensor
+// noise. Noise is a hash of the pixel, the frame time and the camera position, so it is
+// deterministic and differs between frames and between the stereo pair.
+void ApplyCameraLook(const Scene& s, const CameraState& cam, cv::Mat* bgr) {
+  if (s.blur_sigma > 0) cv::GaussianBlur(*bgr, *bgr, cv::Size(0, 0), s.blur_sigma);
+  const int w = bgr->cols, h = bgr->rows;
+  const uint32_t salt = Hash(static_cast<uint32_t>(static_cast<int32_t>(cam.time * 16.0f)) ^
+                             Hash(static_cast<uint32_t>(static_cast<int32_t>(cam.x * 1000.0f))) ^ s.noise_seed);
+  const float hw = 0.5f * w, hh = 0.5f * h, inv_r2 = 1.0f / (hw * hw + hh * hh);
+  for (int v = 0; v < h; ++v) {
+    uint8_t* p = bgr->ptr<uint8_t>(v);
+    for (int u = 0; u < w; ++u) {
+      const float du = u + 0.5f - hw, dv = v + 0.5f - hh;
+      const float gain = 1.0f - s.vignette * (du * du + dv * dv) * inv_r2;
+      for (int ch = 0; ch < 3; ++ch) {
+        // Two uniforms summed: a cheap, bounded bell around 0 with unit variance.
+        const uint32_t hsh = Hash2(u * 3 + ch, v, salt);
+        const float n = (HashUnit(hsh) + HashUnit(Hash(hsh)) - 1.0f) * 2.449f;
+        const float x = ((p[3 * u + ch] - 127.5f) * s.contrast + 127.5f) * gain + n * s.noise_sigma;
+        p[3 * u + ch] = static_cast<uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Renderer::Renderer(const Scene* scene, RenderOptions options) : scene_(scene), options_(options) {}
@@ -263,13 +291,20 @@ RenderedFrame Renderer::RenderAt(const CameraState& cam) const {
 }
 
 void Renderer::RenderInto(const CameraState& cam, RenderedFrame* out_frame) const {
-  const Scene& s = *scene_;
+  // Moving objects: a copy of the scene with them where they are at this frame's time.
+  Scene placed;
+  if (scene_->has_movers) {
+    placed = *scene_;
+    PlaceObjectsAt(*scene_, cam.time, &placed.objects);
+  }
+  const Scene& s = scene_->has_movers ? placed : *scene_;
   RenderedFrame& out = *out_frame;
   Camera c;
   c.o = V(cam.x, cam.y, cam.z);
-  c.r = V(std::cos(cam.yaw), 0, -std::sin(cam.yaw));
-  c.down = V(0, -1, 0);
-  c.f = V(std::sin(cam.yaw), 0, std::cos(cam.yaw));
+  const CameraBasis basis = BasisOf(cam);
+  c.r = basis.right;
+  c.down = basis.down;
+  c.f = basis.forward;
   c.fx = static_cast<float>(s.fx), c.fy = static_cast<float>(s.fy);
   c.cx = static_cast<float>(s.cx), c.cy = static_cast<float>(s.cy);
   c.w = s.options.width, c.h = s.options.height;
@@ -295,6 +330,7 @@ void Renderer::RenderInto(const CameraState& cam, RenderedFrame* out_frame) cons
   for (int i = 1; i < threads; ++i) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  if (s.options.randomize_appearance) ApplyCameraLook(s, cam, &out.bgr);
 }
 
 }  // namespace scat::synth

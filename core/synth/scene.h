@@ -57,13 +57,44 @@ struct SceneOptions {
   // Depths beyond this are written as 0 (no depth), like sky; must stay below the uint16
   // PNG limit of 255.99 m. Default: 250.
   float max_depth_m = 250.0f;
+
+  // --- Road variety (all off by default: the defaults above render the classic TinyCity
+  // street, draw for draw, so older datasets and tests are unchanged). RoadPreset() turns
+  // them on for KITTI-like roads.
+  // Driving lanes in each direction, drawn 1 .. this per drive; the camera rides in one of
+  // the lanes of its own direction. Default: 1.
+  int max_lanes_per_direction = 1;
+  // Multiplier on moving traffic: vehicles in the camera's lane ahead of it (from 2 m),
+  // beside it in the neighbouring lanes, and oncoming; a `large_vehicle_share` of them are
+  // trucks and buses. 0 = a static world (Monodepth2's assumption). Default: 0.
+  float traffic = 0.0f;
+  // Share of trucks and buses among the moving vehicles. Default: 0.3.
+  float large_vehicle_share = 0.3f;
+  // Probability per side of an open roadside (no buildings: grass or a parking area,
+  // hedges, fences, rows of trees further out). Default: 0.
+  float open_side_prob = 0.0f;
+  // Probability per drive of overpasses (bridges crossing the road on pillars). Default: 0.
+  float overpass_prob = 0.0f;
+  // Per-drive camera mounting: height = camera_height ± this (metres), a pitch and a roll of
+  // up to these many degrees, with a slow pitch oscillation of a tenth of it. Default: 0.
+  float camera_height_jitter = 0.0f, max_pitch_deg = 0.0f, max_roll_deg = 0.0f;
+  // Per-drive camera appearance: white balance, exposure, contrast, vignetting, sensor
+  // noise and lens blur. Default: false.
+  bool randomize_appearance = false;
 };
+
+// The options with every road-variety knob on (multi-lane roads, traffic, open roadsides,
+// overpasses, camera mounting and appearance randomised): roads built like KITTI's.
+SceneOptions RoadPreset(SceneOptions base);
 
 enum class Surface : uint8_t {
   kSky = 0, kRoad, kKerb, kPavement, kFacade, kSideWall, kCarBody, kCarGlass, kWheel, kTrunk, kFoliage, kPole,
+  kGrass, kConcrete, kCargo,
 };
 
-enum class ObjectKind : uint8_t { kCar, kTree, kPole, kBush };
+// kTruck: a cab and a cargo box (or tank); kBus: one long body with a window band; kBridge:
+// an overpass deck; kPillar: its supports; kHedge: a box of foliage; kFence: a panel.
+enum class ObjectKind : uint8_t { kCar, kTree, kPole, kBush, kTruck, kBus, kBridge, kPillar, kHedge, kFence };
 
 struct Aabb {
   Vec3 lo, hi;
@@ -77,8 +108,14 @@ struct Object {
   Vec3 color;        // car paint / foliage tint
   float length = 0;  // car: along z; tree: canopy radius; pole: height; bush: radius
   float width = 0;   // car: along x; tree: canopy centre height; pole: radius
-  float height = 0;  // car: body-top height; tree: trunk radius
+  float height = 0;  // car: body-top height; tree: trunk radius; truck: cab height
   uint32_t seed = 0;
+  // Moving vehicles: the position at frame time t is the one above shifted along z by
+  // vz·t, plus the camera's own z(t) when `follows` (traffic moving with the camera).
+  float vz = 0;
+  bool follows = false;
+  int8_t heading = 1;  // +1 drives towards +z, −1 oncoming
+  Vec3 color2;         // truck cargo / bus roof colour
 };
 
 // One building on one side of the street, façade in the plane x = Scene::facade_x[side].
@@ -99,8 +136,17 @@ struct Building {
 // Camera position on the trajectory, street frame.
 struct CameraState {
   float x = 0, y = 0, z = 0;
-  float yaw = 0;  // radians, positive turns towards +x
+  float yaw = 0;    // radians, positive turns towards +x
+  float pitch = 0;  // radians, positive looks down
+  float roll = 0;   // radians, positive turns the image clockwise (camera x towards down)
+  float time = 0;   // frame time: where moving objects are
 };
+
+// The camera's axes in the street frame (KITTI axes: x right, y down, z forward).
+struct CameraBasis {
+  Vec3 right, down, forward;
+};
+CameraBasis BasisOf(const CameraState& c);
 
 struct Scene {
   SceneOptions options;
@@ -111,6 +157,18 @@ struct Scene {
   // Road cross-section: lanes [-lane_w, lane_w], parking strips beyond, kerbs at
   // edge_x[0] < 0 < edge_x[1], pavements to the façades at facade_x[0] < 0 < facade_x[1].
   float lane_w = 3, park_w[2] = {0, 0}, edge_x[2] = {-3, 3}, facade_x[2] = {-6, 6};
+  // Lanes left (oncoming) and right of the centre line; side s's driving lanes span
+  // |x| < lanes[s]·lane_w. open[s]: no buildings on that side (grass beyond facade_x).
+  int lanes[2] = {1, 1};
+  bool open[2] = {false, false};
+  float grass_tint_mix = 0;  // 0 green .. 1 dry
+  // Whether any object moves (the renderer then places objects per frame).
+  bool has_movers = false;
+  // Camera appearance (randomize_appearance): per-channel gains (RGB), vignetting strength
+  // (brightness × (1 − v·r²), r = 1 at the corners), sensor noise σ (of 255), blur σ (px),
+  // contrast (around mid-grey).
+  Vec3 white_balance = V(1, 1, 1);
+  float vignette = 0, noise_sigma = 0, blur_sigma = 0, contrast = 1;
   float kerb_h = 0.13f, block_depth = 12.0f, dash_len = 3.0f, dash_gap = 6.0f;
   float z_min = -40, z_max = 400;
   std::array<std::vector<Building>, 2> buildings;  // sorted by z, contiguous over [z_min, z_max)
@@ -142,6 +200,10 @@ struct Scene {
     return static_cast<int>(i);
   }
 };
+
+// The scene's objects placed at frame time t (moving ones shifted), for rendering frame t;
+// `out` is overwritten. Static scenes need no copy: RenderInto uses the scene as is.
+void PlaceObjectsAt(const Scene& scene, float t, std::vector<Object>* out);
 
 // INVALID_ARGUMENT for inconsistent options (sizes, ranges, max depth ≥ 256 m).
 Status ValidateSceneOptions(const SceneOptions& o);

@@ -31,7 +31,11 @@ struct Mat {
 Vec3 Road(const Scene& s, Vec3 p, float fp) {
   Vec3 a = s.asphalt->Sample(p.x, p.z + s.tex_offset, fp) * s.asphalt_gain;
   const uint32_t ns = s.noise_seed;
-  const float track = std::fabs(std::fabs(p.x) - s.lane_w * 0.5f);       // wheel tracks polished dark
+  // Wheel tracks polished dark, around each lane's centre.
+  const float ax = std::fabs(p.x);
+  const int lanes = s.lanes[p.x > 0 ? 1 : 0];
+  const float track = ax < lanes * s.lane_w ? std::fabs(ax - (Floor(ax / s.lane_w) + 0.5f) * s.lane_w)
+                                            : ax - (lanes - 0.5f) * s.lane_w;
   a = a * (1.0f - 0.1f * (1.0f - SmoothStep(0.5f, 1.1f, track)));
   const float gutter = std::min(std::fabs(p.x - s.edge_x[0]), std::fabs(p.x - s.edge_x[1]));
   a = a * (0.8f + 0.2f * SmoothStep(0.05f, 0.35f, gutter));
@@ -41,8 +45,11 @@ Vec3 Road(const Scene& s, Vec3 p, float fp) {
   const float e = std::max(fp, 0.004f);
   const float dash = SmoothStep(-e, e, zc) * (1.0f - SmoothStep(s.dash_len - e, s.dash_len + e, zc));
   paint = std::max(paint, Band(p.x, 0, 0.06f, fp) * dash);
-  for (int side = 0; side < 2; ++side)
-    if (s.park_w[side] > 1.0f) paint = std::max(paint, Band(p.x, side ? s.lane_w : -s.lane_w, 0.07f, fp));
+  for (int side = 0; side < 2; ++side) {
+    const float sign = side ? 1.0f : -1.0f;
+    for (int j = 1; j < s.lanes[side]; ++j) paint = std::max(paint, Band(p.x, sign * j * s.lane_w, 0.06f, fp) * dash);
+    if (s.park_w[side] > 1.0f) paint = std::max(paint, Band(p.x, sign * s.lanes[side] * s.lane_w, 0.07f, fp));
+  }
   if (paint > 0) {
     const float wear = 0.55f + 0.45f * ValueNoise(p.x * 12, p.z * 3, ns + 2);
     a = Mix(a, V(0.78f, 0.78f, 0.74f) * wear, paint);
@@ -177,6 +184,66 @@ Mat Car(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn) {
   return m;
 }
 
+Mat Glass(const Scene& s, Vec3 dn, Vec3 n) {
+  Mat m;
+  const float cosv = std::fabs(Dot(dn, n));
+  const float fres = 0.1f + 0.9f * Pow2n(1 - cosv, 2) * (1 - cosv);
+  const Vec3 refl = dn - n * (2 * Dot(dn, n));
+  m.albedo = V(0, 0, 0);
+  m.emission = Mix(V(0.015f, 0.017f, 0.02f), SkyColor(s, refl, false) * 0.8f, std::min(1.0f, fres + 0.2f));
+  m.spec = 2.0f;
+  m.shine = 9;
+  return m;
+}
+
+// Trucks (cab, cargo box, chassis) and buses (window band, light roof).
+Mat LargeVehicle(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn) {
+  Mat m;
+  const bool truck = ob.kind == ObjectKind::kTruck;
+  if (h.surface == Surface::kWheel) {
+    m.albedo = std::fabs(h.n.x) > 0.5f ? V(0.25f, 0.25f, 0.27f) : V(0.035f, 0.035f, 0.035f);
+    m.spec = 0.1f;
+    return m;
+  }
+  const float hl = ob.length * 0.5f, front = ob.center.z + ob.heading * hl;
+  const float from_front = std::fabs(front - p.z);
+  const bool faces_front = h.n.z * ob.heading > 0.5f, faces_rear = h.n.z * ob.heading < -0.5f;
+  const bool side = std::fabs(h.n.x) > 0.5f;
+  const float edge = std::fabs(p.x - ob.center.x) - (ob.width * 0.5f - 0.3f);  // > 0 near the sides
+  if (h.surface == Surface::kCargo) {
+    const float rib = std::fabs(p.z * 1.6f - std::round(p.z * 1.6f)) < 0.06f ? 0.8f : 1.0f;
+    m.albedo = ob.color2 * rib * (0.9f + 0.15f * ValueNoise(p.z * 3, p.y * 3, ob.seed));
+    if (faces_rear && p.y < 1.35f && edge > 0) m.albedo = V(0.6f, 0.04f, 0.03f);  // rear lights
+    m.spec = 0.3f;
+    return m;
+  }
+  if (truck) {
+    if (p.y < 1.0f && from_front > 2.3f) {  // chassis, tank and fuel tanks
+      m.albedo = V(0.07f, 0.07f, 0.075f);
+      return m;
+    }
+    const bool window = p.y > ob.height - 1.15f && p.y < ob.height - 0.15f &&
+                        (faces_front || (side && from_front < 1.6f && from_front > 0.15f));
+    if (window) return Glass(s, dn, h.n);
+  } else {
+    const bool band = p.y > 1.25f && p.y < ob.height - 0.45f;
+    const bool window = band && (side ? std::fabs(p.z - ob.center.z) < hl - 0.25f : edge < 0.2f || faces_front);
+    if (window && !(side && std::fabs(std::fmod(std::fabs(p.z), 1.4f)) < 0.1f)) return Glass(s, dn, h.n);
+    if (h.n.y > 0.5f) {
+      m.albedo = ob.color2;
+      return m;
+    }
+  }
+  m.albedo = ob.color * (0.92f + 0.16f * ValueNoise(p.x * 20 + p.z * 20, p.y * 20, ob.seed));
+  m.spec = 1.0f;
+  m.shine = 7;
+  m.reflect = 0.04f;
+  if (p.y < 0.75f) m.albedo = V(0.05f, 0.05f, 0.055f);  // bumpers and skirts
+  if ((faces_front || faces_rear) && p.y > 0.75f && p.y < 1.0f && edge > 0)
+    m.albedo = faces_rear ? V(0.6f, 0.04f, 0.03f) : V(0.85f, 0.85f, 0.8f);
+  return m;
+}
+
 }  // namespace
 
 Vec3 SkyColor(const Scene& s, Vec3 dn, bool clouds) {
@@ -215,7 +282,22 @@ Vec3 ShadeHit(const Scene& s, const Hit& h, Vec3 p, Vec3 dn, float fp, float sun
     }
     case Surface::kCarBody:
     case Surface::kCarGlass:
-    case Surface::kWheel: m = Car(s, s.objects[h.index], h, p, dn); break;
+    case Surface::kWheel:
+    case Surface::kCargo: {
+      const Object& ob = s.objects[h.index];
+      m = ob.kind == ObjectKind::kCar ? Car(s, ob, h, p, dn) : LargeVehicle(s, ob, h, p, dn);
+      break;
+    }
+    case Surface::kGrass: {
+      const Vec3 f = s.foliage->Sample(p.x * 0.8f, p.z * 0.8f, fp);
+      m.albedo = f * Mix(V(0.3f, 0.48f, 0.17f), V(0.55f, 0.5f, 0.3f), s.grass_tint_mix);
+      break;
+    }
+    case Surface::kConcrete: {
+      const Object& ob = s.objects[h.index];
+      m.albedo = ob.color * (0.8f + 0.35f * Fbm(p.x * 1.5f + p.z * 1.5f, p.y * 1.5f, ob.seed, 3));
+      break;
+    }
     case Surface::kTrunk: {
       const Object& ob = s.objects[h.index];
       const float ang = std::atan2(p.z - ob.center.z, p.x - ob.center.x) * ob.height;
@@ -269,6 +351,7 @@ void ToneMap(const Scene& s, Vec3 c, uint8_t* bgr) {
     return t;
   }();
   const float k = s.exposure;
+  c = c * s.white_balance;  // (1, 1, 1) unless the appearance is randomised
 #if defined(__SSE2__)
   // The three channels at once; sqrtps is correctly rounded like sqrtss, so the result is
   // identical to the scalar path below.

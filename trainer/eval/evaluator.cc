@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 
@@ -41,6 +42,22 @@ std::string Fixed3(double v) {
 
 }  // namespace
 
+ScaleStats SummariseScales(const std::vector<double>& scales) {
+  ScaleStats st;
+  if (scales.empty()) return st;
+  double sum = 0, sq = 0;
+  st.min = st.max = scales.front();
+  for (double v : scales) {
+    sum += v, sq += v * v;
+    st.min = std::min(st.min, v), st.max = std::max(st.max, v);
+  }
+  const double n = static_cast<double>(scales.size());
+  st.mean = sum / n;
+  st.stddev = std::sqrt(std::max(0.0, sq / n - st.mean * st.mean));
+  st.cv = st.mean != 0 ? st.stddev / st.mean : 0;
+  return st;
+}
+
 nlohmann::json ErrorsToJson(const metrics::DepthErrors& e) {
   return {{"abs_rel", e.abs_rel}, {"sq_rel", e.sq_rel}, {"rmse", e.rmse}, {"rmse_log", e.rmse_log},
           {"a1", e.a1},           {"a2", e.a2},         {"a3", e.a3}};
@@ -73,8 +90,25 @@ std::string ErrorsMarkdownTable(const std::vector<std::pair<std::string, metrics
 
 nlohmann::json EvaluationResult::ToJson() const { return ErrorsToJson(mean); }
 
+nlohmann::json EvaluationResult::RangesToJson() const {
+  nlohmann::json j;
+  if (near_images > 0) {
+    j["near"] = ErrorsToJson(near_mean);
+    j["near"]["max_depth_m"] = near_max_depth;
+    j["near"]["images"] = near_images;
+  }
+  j["scale"] = {{"mean", scale.mean}, {"std", scale.stddev}, {"min", scale.min}, {"max", scale.max}, {"cv", scale.cv}};
+  return j;
+}
+
 std::string EvaluationResult::ToMarkdown(const std::string& name) const {
-  return ErrorsMarkdownTable({{name, mean}});
+  std::vector<std::pair<std::string, metrics::DepthErrors>> rows = {{name, mean}};
+  if (near_images > 0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, ", gt < %g m", near_max_depth);
+    rows.push_back({name + buf, near_mean});
+  }
+  return ErrorsMarkdownTable(rows);
 }
 
 DisparityFn EstimatorDisparity(const DepthEstimator& estimator) {
@@ -139,19 +173,31 @@ StatusOr<EvaluationResult> EvaluateWith(const DisparityFn& predict, const ImageF
     if (int(disp.size()) != n)
       return InvalidArgumentError("the predictor returned " + std::to_string(disp.size()) + " disparity maps for " +
                                   std::to_string(n) + " images");
-    std::vector<metrics::DepthErrors> errs(n);
+    std::vector<metrics::ImageDepthErrors> errs(n);
     RETURN_IF_ERROR(ParallelFor(n, options.threads, [&](int i) -> Status {
-      auto e = metrics::EvaluateDisparity(gts[i], disp[i], options.eigen);
+      auto e = metrics::EvaluateDisparityRanges(gts[i], disp[i], options.eigen);
       if (!e.ok()) return e.status().WithContext(EntryName(entries[b0 + i]));
       errs[i] = *e;
       return Status::Ok();
     }));
-    for (int i = 0; i < n; ++i) result.per_image.push_back({entries[b0 + i], errs[i]});
+    for (int i = 0; i < n; ++i)
+      result.per_image.push_back({entries[b0 + i], errs[i].all, errs[i].near, errs[i].near_pixels, errs[i].scale});
     if (options.progress) options.progress(b0 + n, total);
   }
-  std::vector<metrics::DepthErrors> errs;
-  for (const auto& p : result.per_image) errs.push_back(p.errors);
+  std::vector<metrics::DepthErrors> errs, near;
+  std::vector<double> scales;
+  for (const auto& p : result.per_image) {
+    errs.push_back(p.errors);
+    if (p.near_pixels > 0) near.push_back(p.near);
+    scales.push_back(p.scale);
+  }
   ASSIGN_OR_RETURN(result.mean, metrics::MeanErrors(errs));
+  result.near_max_depth = options.eigen.near_max_depth;
+  result.near_images = static_cast<int>(near.size());
+  if (!near.empty()) {
+    ASSIGN_OR_RETURN(result.near_mean, metrics::MeanErrors(near));
+  }
+  result.scale = SummariseScales(scales);
   result.num_images = total;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -55,11 +55,29 @@ struct EvaluationOptions {
 struct ImageErrors {
   kitti::SplitEntry entry;
   metrics::DepthErrors errors;
+  // Over ground truth below eigen.near_max_depth; valid when near_pixels > 0.
+  metrics::DepthErrors near;
+  int near_pixels = 0;
+  // median(gt) / median(pred) before scaling.
+  double scale = 0;
+};
+
+// Mean and spread over images of the median scale factor (median gt / median prediction).
+struct ScaleStats {
+  double mean = 0, stddev = 0, min = 0, max = 0;
+  // stddev / mean: how much one global factor would miss per image.
+  double cv = 0;
 };
 
 struct EvaluationResult {
   // Mean over images of the per-image errors.
   metrics::DepthErrors mean;
+  // Mean of the near-range errors over the images that have near pixels (near_images of
+  // them; 0 when the range is off or no image has any).
+  metrics::DepthErrors near_mean;
+  int near_images = 0;
+  double near_max_depth = 0;
+  ScaleStats scale;
   // In split order.
   std::vector<ImageErrors> per_image;
   int num_images = 0;
@@ -68,9 +86,15 @@ struct EvaluationResult {
 
   // Exactly {abs_rel, sq_rel, rmse, rmse_log, a1, a2, a3} of `mean`.
   nlohmann::json ToJson() const;
-  // A one-row Markdown table (ErrorsMarkdownTable) named `name`.
+  // {"near": {max_depth_m, images, errors...}, "scale": {mean, std, min, max, cv}}.
+  nlohmann::json RangesToJson() const;
+  // A one-row Markdown table (ErrorsMarkdownTable) named `name`, plus a near-range row
+  // "name, gt < N m" when there is one.
   std::string ToMarkdown(const std::string& name = "model") const;
 };
+
+// Population mean, standard deviation, range and cv of per-image scale factors.
+ScaleStats SummariseScales(const std::vector<double>& scales);
 
 // {abs_rel, sq_rel, rmse, rmse_log, a1, a2, a3}.
 nlohmann::json ErrorsToJson(const metrics::DepthErrors& e);

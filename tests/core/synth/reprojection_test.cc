@@ -30,8 +30,7 @@ struct Pair {
   torch::Tensor target, source, depth, T, K, inv_K, valid;
 };
 
-Pair MakePair(uint64_t seed, int frame) {
-  SceneOptions o;
+Pair MakePair(uint64_t seed, int frame, SceneOptions o = {}) {
   o.width = 640;
   o.height = 192;
   o.min_speed = 1.0f;  // a baseline that makes depth observable (the slowest drives move 0.3 m)
@@ -79,6 +78,29 @@ TEST(ReprojectionTest, TrueDepthAndPoseExplainTheNextFrame) {
     EXPECT_LT(truth, 0.02);
     for (double wrong : {half, dbl, flat, still}) EXPECT_LT(truth * 2.5, wrong);
   }
+}
+
+// The road preset's static parts (multi-lane roads, open roadsides, overpasses, a pitched
+// and rolled camera of varied height, randomised appearance): poses and depth stay exact.
+// Moving traffic is left out here, since it breaks the static-world assumption on purpose.
+TEST(ReprojectionTest, RoadPresetWithoutTrafficKeepsPosesAndDepthExact) {
+  SceneOptions o = RoadPreset(SceneOptions{});
+  o.traffic = 0;
+  int pitched = 0;
+  for (uint64_t seed : {3u, 4u}) {
+    const Pair p = MakePair(seed, 4, o);
+    const Scene s = *GenerateScene(o, seed);
+    pitched += std::fabs(s.trajectory[4].pitch) > 1e-3f && std::fabs(s.trajectory[4].roll) > 1e-4f;
+    ASSERT_GT(p.valid.mean().item<double>(), 0.3);
+    const double truth = L1(p, p.depth, p.T);
+    const double dbl = L1(p, p.depth * 2.0, p.T);
+    const double still = L1(p, p.depth, torch::eye(4).unsqueeze(0));
+    std::printf("road seed %llu: L1 true %.4f | depth x2 %.4f | identity pose %.4f\n",
+                static_cast<unsigned long long>(seed), truth, dbl, still);
+    EXPECT_LT(truth, 0.03);
+    for (double wrong : {dbl, still}) EXPECT_LT(truth * 2.0, wrong);
+  }
+  EXPECT_EQ(pitched, 2) << "both drives' cameras are pitched and rolled";
 }
 
 // The right camera (image_03): warping it into the left one with the left depth and the
