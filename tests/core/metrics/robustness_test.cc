@@ -97,5 +97,38 @@ TEST(DepthErrorsTest, MedianScalingMakesAScaledPredictionPerfect) {
   EXPECT_NEAR(m->abs_rel, 0.3, 1e-6);
 }
 
+TEST(DepthErrorsTest, NearRangeAndScaleByHand) {
+  // Rows of the crop hold 5 m (top half of it) and 20 m (bottom half); the prediction is
+  // 4 m everywhere (disparity 0.25).
+  cv::Mat gt(40, 100, CV_32F, cv::Scalar(20.0f)), disp(40, 100, CV_32F, cv::Scalar(0.25f));
+  const int r0 = int(0.40810811 * 40), r1 = int(0.99189189 * 40), mid = (r0 + r1) / 2;
+  gt.rowRange(r0, mid).setTo(5.0f);
+  EigenEvalOptions raw;
+  raw.median_scaling = false;
+  auto e = EvaluateDisparityRanges(gt, disp, raw);
+  ASSERT_TRUE(e.ok()) << e.status();
+  const int c0 = int(0.03594771 * 100), c1 = int(0.96405229 * 100);
+  EXPECT_EQ(e->near_pixels, (mid - r0) * (c1 - c0));
+  EXPECT_NEAR(e->near.abs_rel, 0.2, 1e-6);  // |5 - 4| / 5 on the near pixels only
+  EXPECT_NEAR(e->near.a1, 0.0, 1e-12);      // 5 / 4 is exactly 1.25, not below it
+  EXPECT_NEAR(e->near.a2, 1.0, 1e-12);
+  // The scale is median(gt) / median(pred) whatever the scaling: 20 rows of 5 or 20 m.
+  const int near_rows = mid - r0, far_rows = r1 - mid;
+  const double median_gt = near_rows > far_rows ? 5.0 : (near_rows < far_rows ? 20.0 : 12.5);
+  EXPECT_NEAR(e->scale, median_gt / 4.0, 1e-6);
+  // With median scaling the near pixels are scaled by the whole image's factor.
+  auto m = EvaluateDisparityRanges(gt, disp);
+  ASSERT_TRUE(m.ok());
+  const double scaled = 4.0 * median_gt / 4.0;
+  EXPECT_NEAR(m->near.abs_rel, std::fabs(5.0 - scaled) / 5.0, 1e-6);
+  EXPECT_NEAR(m->all.abs_rel, EvaluateDisparity(gt, disp)->abs_rel, 1e-12);
+  // No near pixel: near_pixels 0; range off: 0 as well.
+  cv::Mat far(40, 100, CV_32F, cv::Scalar(30.0f));
+  EXPECT_EQ(EvaluateDisparityRanges(far, disp)->near_pixels, 0);
+  EigenEvalOptions off;
+  off.near_max_depth = 0;
+  EXPECT_EQ(EvaluateDisparityRanges(gt, disp, off)->near_pixels, 0);
+}
+
 }  // namespace
 }  // namespace scat::metrics

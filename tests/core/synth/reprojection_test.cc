@@ -81,26 +81,31 @@ TEST(ReprojectionTest, TrueDepthAndPoseExplainTheNextFrame) {
 }
 
 // The road preset's static parts (multi-lane roads, open roadsides, overpasses, a pitched
-// and rolled camera of varied height, randomised appearance): poses and depth stay exact.
-// Moving traffic is left out here, since it breaks the static-world assumption on purpose.
+// and rolled camera of varied height, its pitch moving from frame to frame): poses and
+// depth stay exact. Moving traffic is left out here, since it breaks the static-world
+// assumption on purpose, and so is the per-frame sensor noise of the randomised appearance.
 TEST(ReprojectionTest, RoadPresetWithoutTrafficKeepsPosesAndDepthExact) {
   SceneOptions o = RoadPreset(SceneOptions{});
   o.traffic = 0;
+  o.randomize_appearance = false;
   int pitched = 0;
   for (uint64_t seed : {3u, 4u}) {
     const Pair p = MakePair(seed, 4, o);
-    const Scene s = *GenerateScene(o, seed);
-    pitched += std::fabs(s.trajectory[4].pitch) > 1e-3f && std::fabs(s.trajectory[4].roll) > 1e-4f;
+    SceneOptions so = o;
+    so.width = 640, so.height = 192, so.min_speed = 1.0f, so.frames = 6, so.lookahead_m = 150;
+    const Scene s = *GenerateScene(so, seed);
+    pitched += s.trajectory[4].pitch != s.trajectory[5].pitch && s.trajectory[4].roll != 0;
     ASSERT_GT(p.valid.mean().item<double>(), 0.3);
     const double truth = L1(p, p.depth, p.T);
     const double dbl = L1(p, p.depth * 2.0, p.T);
+    const double flat = L1(p, torch::full_like(p.depth, 10.0), p.T);
     const double still = L1(p, p.depth, torch::eye(4).unsqueeze(0));
-    std::printf("road seed %llu: L1 true %.4f | depth x2 %.4f | identity pose %.4f\n",
-                static_cast<unsigned long long>(seed), truth, dbl, still);
-    EXPECT_LT(truth, 0.03);
-    for (double wrong : {dbl, still}) EXPECT_LT(truth * 2.0, wrong);
+    std::printf("road seed %llu: L1 true %.4f | depth x2 %.4f, 10 m %.4f | identity pose %.4f\n",
+                static_cast<unsigned long long>(seed), truth, dbl, flat, still);
+    EXPECT_LT(truth, 0.02);
+    for (double wrong : {dbl, flat, still}) EXPECT_LT(truth * 2.5, wrong);
   }
-  EXPECT_EQ(pitched, 2) << "both drives' cameras are pitched and rolled";
+  EXPECT_EQ(pitched, 2) << "both drives' cameras are pitched (moving) and rolled";
 }
 
 // The right camera (image_03): warping it into the left one with the left depth and the

@@ -59,7 +59,7 @@ TEST(RoadTest, RoadDepthUnderPitchAndRollIsThePlaneDepth) {
         ++n;
       }
     std::printf("pitch %.3f roll %.3f: %d road pixels, max relative error %.2e\n", pitch, roll, n, worst);
-    EXPECT_GT(n, o.width * o.height / 5);
+    EXPECT_GT(n, o.width * o.height / 10);  // one lane each way: the pavements take the rest
     EXPECT_LT(worst, 1e-5);
   }
   // Pitch down moves the horizon up: more road rows.
@@ -163,7 +163,9 @@ TEST(RoadTest, TrafficMovesAsSpecifiedAndKeepsItsDistance) {
     for (const Object& a : s.objects) {
       followers += a.follows;
       oncoming += a.vz < -0.5f;
-      if (a.vz < -0.5f) EXPECT_LT(a.center.x, 0.0f) << "oncoming traffic drives left of the centre line";
+      if (a.vz < -0.5f) {
+        EXPECT_LT(a.center.x, 0.0f) << "oncoming traffic drives left of the centre line";
+      }
     }
   }
   std::printf("8 drives: %d following vehicles (%d in the camera's lane, %d of them within 12 m), %d oncoming\n",
@@ -227,7 +229,7 @@ TEST(RoadTest, PresetDrivesHoldLanesTrafficTrucksOverpassesAndOpenSides) {
       buses += ob.kind == ObjectKind::kBus;
     }
     overpasses += bridge;
-    pitched += std::fabs(s.trajectory[0].pitch) > 1e-3f;
+    pitched += s.trajectory[0].pitch != 0 && s.trajectory[0].roll != 0 && s.trajectory[0].pitch != s.trajectory[5].pitch;
     EXPECT_NE(s.white_balance.x, 1.0f);
   }
   std::printf("%d drives: %d multi-lane, %d open sides, %d with overpasses, %d trucks, %d buses, %d pitched\n",
@@ -237,7 +239,7 @@ TEST(RoadTest, PresetDrivesHoldLanesTrafficTrucksOverpassesAndOpenSides) {
   EXPECT_GE(overpasses, 2);
   EXPECT_GE(trucks, drives);
   EXPECT_GE(buses, drives / 2);
-  EXPECT_GE(pitched, drives - 1);
+  EXPECT_EQ(pitched, drives);
 }
 
 TEST(RoadTest, BadRoadOptionsAreInvalidArgument) {

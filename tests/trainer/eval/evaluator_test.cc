@@ -56,6 +56,47 @@ TEST(EvaluatorTest, MedianBaselineMatchesHandComputedErrors) {
   EXPECT_GE(r->seconds, 0);
 }
 
+TEST(EvaluatorTest, NearRangeAndScaleStatisticsByHand) {
+  TempDir dir;
+  auto entries = WriteTinyDataset(dir.path());
+  // Frame 0: gt 2, 4, 8 scaled to 4 (scale 4): all near, abs_rel 0.5. Frame 1: gt 10, 10,
+  // 10 near and 20 far, scaled to 10 (scale 10): near abs_rel 0.
+  auto r = EvaluateMedianBaseline(dir.path(), entries);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->near_images, 2);
+  EXPECT_EQ(r->near_max_depth, 15);
+  EXPECT_EQ(r->per_image[0].near_pixels, 3);
+  EXPECT_EQ(r->per_image[1].near_pixels, 3);
+  EXPECT_NEAR(r->per_image[0].near.abs_rel, 0.5, 1e-12);
+  EXPECT_NEAR(r->per_image[1].near.abs_rel, 0.0, 1e-12);
+  EXPECT_NEAR(r->near_mean.abs_rel, 0.25, 1e-12);
+  EXPECT_NEAR(r->per_image[0].scale, 4.0, 1e-12);
+  EXPECT_NEAR(r->per_image[1].scale, 10.0, 1e-12);
+  EXPECT_NEAR(r->scale.mean, 7.0, 1e-12);
+  EXPECT_NEAR(r->scale.stddev, 3.0, 1e-9);
+  EXPECT_NEAR(r->scale.cv, 3.0 / 7.0, 1e-9);
+  EXPECT_EQ(r->scale.min, 4.0);
+  EXPECT_EQ(r->scale.max, 10.0);
+  const nlohmann::json j = r->RangesToJson();
+  EXPECT_NEAR(j["near"]["abs_rel"].get<double>(), 0.25, 1e-12);
+  EXPECT_EQ(j["near"]["images"].get<int>(), 2);
+  EXPECT_NEAR(j["scale"]["std"].get<double>(), 3.0, 1e-9);
+  EXPECT_NE(r->ToMarkdown("m").find("| m, gt < 15 m | 0.250 |"), std::string::npos) << r->ToMarkdown("m");
+  // Below 9 m only frame 0 has near pixels; with the range off there is no near row.
+  EvaluationOptions o;
+  o.eigen.near_max_depth = 9;
+  auto n9 = EvaluateMedianBaseline(dir.path(), entries, o);
+  ASSERT_TRUE(n9.ok());
+  EXPECT_EQ(n9->near_images, 1);
+  EXPECT_NEAR(n9->near_mean.abs_rel, 0.5, 1e-12);
+  o.eigen.near_max_depth = 0;
+  auto off = EvaluateMedianBaseline(dir.path(), entries, o);
+  ASSERT_TRUE(off.ok());
+  EXPECT_EQ(off->near_images, 0);
+  EXPECT_FALSE(off->RangesToJson().contains("near"));
+  EXPECT_EQ(off->ToMarkdown("m").find("gt <"), std::string::npos);
+}
+
 TEST(EvaluatorTest, AConstantModelThroughTheEstimatorEqualsTheBaseline) {
   TempDir dir;
   auto entries = WriteTinyDataset(dir.path());
