@@ -39,7 +39,10 @@ cv::Size MajoritySize(const std::vector<Photo>& photos) {
   int best_n = 0;
   for (const auto& p : photos) {
     int n = ++count[{p.grey.cols, p.grey.rows}];
-    if (n > best_n) best_n = n, best = p.grey.size();
+    if (n > best_n) {
+      best_n = n;
+      best = p.grey.size();
+    }
   }
   return best;
 }

@@ -64,6 +64,9 @@ struct VideoFrameStats {
   int width = 0;               // written frame size
   int height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;  // intrinsics.txt: pixels of the written frames
+  // Video width / calibration width: 1 when the calibration was made at the video's size;
+  // otherwise its K was scaled (right only when it is the same camera at another resolution).
+  double calibration_scale = 1;
   bool from_cache = false;     // true when an earlier extraction was reused, nothing decoded
 };
 

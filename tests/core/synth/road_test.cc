@@ -27,14 +27,20 @@ SceneOptions SmallRoad(int w = 160, int h = 64) {
   return o;
 }
 
-TEST(RoadTest, RoadDepthUnderPitchAndRollIsThePlaneDepth) {
+// An empty open plain with a straight road: nothing but the road, kerbs and pavements.
+SceneOptions EmptyPlain(int w, int h) {
   SceneOptions o;
-  o.width = 128;
-  o.height = 64;
+  o.width = w;
+  o.height = h;
   o.frames = 4;
   o.buildings = false;
   o.object_density = 0;
   o.sway = false;
+  return o;
+}
+
+TEST(RoadTest, RoadDepthUnderPitchAndRollIsThePlaneDepth) {
+  const SceneOptions o = EmptyPlain(128, 64);
   const Scene s = Make(o, 5);
   const Renderer r(&s);
   for (const auto& [pitch, roll] : {std::pair{0.03f, 0.0f}, {-0.02f, 0.015f}, {0.01f, -0.02f}}) {
@@ -97,13 +103,7 @@ TEST(RoadTest, PosesCarryPitchAndRoll) {
 }
 
 TEST(RoadTest, TruckIsAtItsTrueDistance) {
-  SceneOptions o;
-  o.width = 160;
-  o.height = 64;
-  o.frames = 3;
-  o.buildings = false;
-  o.object_density = 0;
-  o.sway = false;
+  const SceneOptions o = EmptyPlain(160, 64);
   Scene s = Make(o, 2);
   const CameraState cam = s.trajectory[0];
   Object t;
