@@ -1,0 +1,7 @@
+apiVersion: 1
+providers:
+  - name: scatdepth
+    folder: scatdepth
+    type: file
+    options:
+      path: /var/lib/grafana/dashboards
