@@ -10,6 +10,23 @@ namespace scat {
 
 int RoundToNetworkSide(int v) { return std::max(64, (v + 16) / 32 * 32); }
 
+namespace {
+// The Status for the exception being handled (call from inside a catch block only).
+Status CurrentExceptionStatus(const std::string& stage) {
+  try {
+    throw;
+  } catch (const std::bad_alloc&) {
+    return InternalError(stage + " failed: out of memory");
+  } catch (const c10::Error& e) {
+    return InternalError(stage + " failed: " + e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    return InternalError(stage + " failed: " + e.what());
+  } catch (...) {
+    return InternalError(stage + " failed with an unknown exception");
+  }
+}
+}  // namespace
+
 DepthEstimator::DepthEstimator(std::shared_ptr<const DepthModel> model, DepthEstimatorOptions options)
     : model_(std::move(model)), options_(std::move(options)) {
   width_ = options_.input_width > 0 ? RoundToNetworkSide(options_.input_width) : model_->input_width();
@@ -34,6 +51,14 @@ StatusOr<std::unique_ptr<DepthEstimator>> DepthEstimator::Create(std::shared_ptr
 }
 
 StatusOr<torch::Tensor> DepthEstimator::Preprocess(const std::vector<cv::Mat>& images, PixelOrder order) const {
+  try {
+    return PreprocessOrThrow(images, order);
+  } catch (...) {
+    return CurrentExceptionStatus("preprocessing");
+  }
+}
+
+StatusOr<torch::Tensor> DepthEstimator::PreprocessOrThrow(const std::vector<cv::Mat>& images, PixelOrder order) const {
   const int H = height_, W = width_;
   auto batch = torch::empty({static_cast<int64_t>(images.size()), H, W, 3}, torch::kUInt8);
   for (size_t i = 0; i < images.size(); ++i) {
@@ -57,7 +82,21 @@ StatusOr<torch::Tensor> DepthEstimator::Preprocess(const std::vector<cv::Mat>& i
   return batch.permute({0, 3, 1, 2}).to(model_->device()).to(torch::kFloat32).div_(255.0);
 }
 
-DepthResult DepthEstimator::Postprocess(const torch::Tensor& disp, int width, int height) const {
+StatusOr<DepthResult> DepthEstimator::Postprocess(const torch::Tensor& disp, int width, int height) const {
+  if (!disp.defined() || disp.dim() < 2 || disp.dim() > 3 || (disp.dim() == 3 && disp.size(0) != 1) ||
+      disp.scalar_type() != torch::kFloat32)
+    return InternalError("postprocessing failed: the model's disparity is not one float (1, h, w) map" +
+                         (disp.defined() ? ", got shape " + c10::str(disp.sizes()) : std::string(", got none")));
+  if (width < 1 || height < 1)
+    return InternalError("postprocessing failed: output size " + std::to_string(width) + "x" + std::to_string(height));
+  try {
+    return PostprocessOrThrow(disp.dim() == 2 ? disp.unsqueeze(0) : disp, width, height);
+  } catch (...) {
+    return CurrentExceptionStatus("postprocessing");
+  }
+}
+
+DepthResult DepthEstimator::PostprocessOrThrow(const torch::Tensor& disp, int width, int height) const {
   namespace F = torch::nn::functional;
   c10::InferenceMode guard;
   const Architecture& a = metadata().architecture;
@@ -84,9 +123,22 @@ StatusOr<std::vector<DepthResult>> DepthEstimator::EstimateBatch(const std::vect
     size_t end = std::min(images.size(), start + static_cast<size_t>(options_.max_batch));
     std::vector<cv::Mat> chunk(images.begin() + start, images.begin() + end);
     ASSIGN_OR_RETURN(torch::Tensor input, Preprocess(chunk, order));
-    ASSIGN_OR_RETURN(torch::Tensor disp, model_->Predict(input));
+    StatusOr<torch::Tensor> predicted = InternalError("prediction failed");
+    try {
+      predicted = model_->Predict(input);
+    } catch (...) {
+      predicted = CurrentExceptionStatus("prediction");
+    }
+    ASSIGN_OR_RETURN(torch::Tensor disp, std::move(predicted));
+    if (!disp.defined() || disp.dim() < 1 || disp.size(0) != static_cast<int64_t>(chunk.size()))
+      return InternalError("prediction failed: the model returned " +
+                           (disp.defined() ? "shape " + c10::str(disp.sizes()) : std::string("nothing")) + " for " +
+                           std::to_string(chunk.size()) + " images");
     c10::InferenceMode guard;
-    for (size_t i = 0; i < chunk.size(); ++i) out.push_back(Postprocess(disp[i], chunk[i].cols, chunk[i].rows));
+    for (size_t i = 0; i < chunk.size(); ++i) {
+      ASSIGN_OR_RETURN(DepthResult r, Postprocess(disp[i], chunk[i].cols, chunk[i].rows));
+      out.push_back(std::move(r));
+    }
   }
   return out;
 }

@@ -59,12 +59,17 @@ class DepthEstimator {
   StatusOr<std::vector<DepthResult>> EstimateBatch(const std::vector<cv::Mat>& images,
                                                    PixelOrder order = PixelOrder::kBgr) const;
 
+  // The stages below never throw: LibTorch and OpenCV exceptions (std::bad_alloc included)
+  // are caught where they are raised and come back as INTERNAL naming the stage, so a
+  // caller on any thread (the server's stream writers, its probe) cannot be taken down by one.
+  //
   // The float32 (B, 3, H, W) RGB [0, 1] model input for `images` (exposed for the batcher).
   StatusOr<torch::Tensor> Preprocess(const std::vector<cv::Mat>& images, PixelOrder order) const;
   // One (1, h, w) disparity of the model → depth and disparity at width x height (bilinear;
   // skipped at the network size), with the checkpoint's range and depth scale (exposed for
-  // the batcher's callers). Runs under InferenceMode.
-  DepthResult Postprocess(const torch::Tensor& disp, int width, int height) const;
+  // the batcher's callers). Runs under InferenceMode. INTERNAL for a disparity that is not
+  // one (1, h, w) or (h, w) float map, or for any exception on the way.
+  StatusOr<DepthResult> Postprocess(const torch::Tensor& disp, int width, int height) const;
 
   const DepthModel& model() const { return *model_; }
   int input_width() const { return width_; }
@@ -73,6 +78,9 @@ class DepthEstimator {
 
  private:
   DepthEstimator(std::shared_ptr<const DepthModel> model, DepthEstimatorOptions options);
+  // The stages' bodies; their public wrappers turn exceptions into Status.
+  StatusOr<torch::Tensor> PreprocessOrThrow(const std::vector<cv::Mat>& images, PixelOrder order) const;
+  DepthResult PostprocessOrThrow(const torch::Tensor& disp, int width, int height) const;
 
   std::shared_ptr<const DepthModel> model_;
   DepthEstimatorOptions options_;

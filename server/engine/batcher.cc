@@ -223,8 +223,17 @@ double Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch) {
   try {
     torch::Tensor input = inputs.size() == 1 ? inputs[0] : torch::cat(inputs, 0);
     disp = batch.front()->model->estimator->model().Predict(input);
+    if (disp.ok() && (!disp->defined() || disp->dim() < 1 || disp->size(0) != static_cast<int64_t>(batch.size())))
+      disp = InternalError("the model returned " +
+                           (disp->defined() ? "shape " + c10::str(disp->sizes()) : std::string("nothing")) + " for " +
+                           std::to_string(batch.size()) + " frames");
+    if (disp.ok()) *disp = disp->to(torch::kCPU);
   } catch (const c10::Error& e) {
     disp = InternalError(std::string("batching failed: ") + e.what_without_backtrace());
+  } catch (const std::exception& e) {  // std::bad_alloc among them: fail the batch, keep serving
+    disp = InternalError(std::string("batching failed: ") + e.what());
+  } catch (...) {
+    disp = InternalError("batching failed with an unknown exception");
   }
   const double inference_seconds = SecondsBetween(start, Clock::now());
   const int n = static_cast<int>(batch.size());
@@ -241,7 +250,7 @@ double Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch) {
       continue;
     }
     BatchOutput out;
-    out.disparity = (*disp)[i].to(torch::kCPU);
+    out.disparity = (*disp)[i];  // already on the CPU
     out.queue_seconds = queue_seconds;
     out.inference_seconds = inference_seconds;
     out.batch_size = n;

@@ -29,10 +29,16 @@ StatusOr<PendingFrame> DepthEngine::Submit(const FrameRequest& request) const {
 }
 
 StatusOr<FrameResult> DepthEngine::Finish(PendingFrame pending) const {
-  ASSIGN_OR_RETURN(BatchOutput out, pending.future.get());
+  StatusOr<BatchOutput> batch = InternalError("the batcher gave no result");
+  try {
+    batch = pending.future.get();
+  } catch (const std::exception& e) {  // a broken promise: the batcher dropped the job
+    return InternalError(std::string("the batcher dropped the frame: ") + e.what());
+  }
+  ASSIGN_OR_RETURN(BatchOutput out, std::move(batch));
   FrameResult r;
   r.model = pending.job->model;
-  r.depth = r.model->estimator->Postprocess(out.disparity, pending.out_width, pending.out_height);
+  ASSIGN_OR_RETURN(r.depth, r.model->estimator->Postprocess(out.disparity, pending.out_width, pending.out_height));
   r.queue_seconds = out.queue_seconds;
   r.inference_seconds = out.inference_seconds;
   r.batch_size = out.batch_size;

@@ -26,6 +26,11 @@ namespace scat::serve::testing {
 
 namespace pb = ::scatdepth::v1;
 
+// What FakeDepthModel::Predict does wrong when asked to (SetFault): throw a LibTorch error,
+// run out of memory, return maps with no pixels (Postprocess then throws inside LibTorch),
+// or return one map more than the batch had frames.
+enum class Fault { kNone, kThrow, kOutOfMemory, kEmptyMaps, kWrongBatch };
+
 // Disparity `value` everywhere; with Hold(), Predict blocks until Release().
 class FakeDepthModel : public DepthModel {
  public:
@@ -42,7 +47,23 @@ class FakeDepthModel : public DepthModel {
     ++entered_;
     cv_.notify_all();
     cv_.wait(lock, [&] { return !held_; });
-    return torch::full({images.size(0), 1, images.size(2), images.size(3)}, value_);
+    const int64_t b = images.size(0);
+    if (entered_ > fault_from_call_) {
+      switch (fault_) {
+        case Fault::kNone: break;
+        case Fault::kThrow: TORCH_CHECK(false, "injected fault"); break;
+        case Fault::kOutOfMemory: throw std::bad_alloc();
+        case Fault::kEmptyMaps: return torch::zeros({b, 1, 0, 0});
+        case Fault::kWrongBatch: return torch::full({b + 1, 1, images.size(2), images.size(3)}, value_);
+      }
+    }
+    return torch::full({b, 1, images.size(2), images.size(3)}, value_);
+  }
+  // From Predict call number `from_call` on (0-based, counting every call so far), `fault`.
+  void SetFault(Fault fault, int from_call = 0) {
+    std::lock_guard<std::mutex> lock(mu_);
+    fault_ = fault;
+    fault_from_call_ = from_call;
   }
   const CheckpointMetadata& metadata() const override { return meta_; }
   torch::Device device() const override { return torch::kCPU; }
@@ -80,6 +101,8 @@ class FakeDepthModel : public DepthModel {
   mutable std::condition_variable cv_;
   mutable bool held_ = false;
   mutable int entered_ = 0;
+  Fault fault_ = Fault::kNone;
+  int fault_from_call_ = 0;
   mutable std::vector<int64_t> batch_sizes_;
   mutable std::vector<float> first_values_;
 };

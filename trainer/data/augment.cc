@@ -18,6 +18,21 @@ AugmentDraw DrawAugment(const AugmentOptions& o, std::mt19937_64& rng) {
   d.hue = uniform(-o.hue, o.hue);
   std::shuffle(d.order.begin(), d.order.end(), rng);
   d.flip = u01(rng) < o.flip_prob;
+  // The camera look: drawn only when some of it is on, after everything above.
+  if (o.grayscale_prob > 0 || o.channel_shuffle_prob > 0 || o.gamma > 0 || o.blur_prob > 0 || o.noise_prob > 0) {
+    d.grayscale = u01(rng) < o.grayscale_prob;
+    if (u01(rng) < o.channel_shuffle_prob) std::shuffle(d.channels.begin(), d.channels.end(), rng);
+    d.gamma = uniform(1 - o.gamma, 1 + o.gamma);
+    const bool blur = u01(rng) < o.blur_prob;
+    const double sigma = uniform(0.3, std::max(0.3, o.blur_sigma_max));
+    d.blur_sigma = blur ? sigma : 0;
+    const bool noise = u01(rng) < o.noise_prob;
+    const double std = uniform(0, o.noise_std_max);
+    d.noise_std = noise ? std : 0;
+    d.noise_seed = rng();
+    d.look = d.grayscale || d.channels != std::array<int, 3>{0, 1, 2} || d.gamma != 1 || d.blur_sigma > 0 ||
+             d.noise_std > 0;
+  }
   return d;
 }
 
@@ -82,6 +97,30 @@ void ApplyColorJitter(const AugmentDraw& d, cv::Mat& rgb) {
         break;
     }
   }
+}
+
+void ApplyCameraLook(const AugmentDraw& d, int frame, cv::Mat& rgb) {
+  if (!d.look) return;
+  if (d.gamma != 1) {
+    cv::max(rgb, 0.0, rgb);
+    cv::pow(rgb, d.gamma, rgb);
+  }
+  if (d.grayscale) {
+    cv::cvtColor(Gray(rgb), rgb, cv::COLOR_GRAY2RGB);
+  } else if (d.channels != std::array<int, 3>{0, 1, 2}) {
+    std::vector<cv::Mat> in, out(3);
+    cv::split(rgb, in);
+    for (int c = 0; c < 3; ++c) out[c] = in[d.channels[c]];
+    cv::merge(out, rgb);
+  }
+  if (d.blur_sigma > 0) cv::GaussianBlur(rgb, rgb, cv::Size(0, 0), d.blur_sigma);
+  if (d.noise_std > 0) {
+    cv::Mat noise(rgb.size(), rgb.type());
+    cv::RNG rng(d.noise_seed + static_cast<uint64_t>(frame) * 0x9e3779b97f4a7c15ULL);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, d.noise_std);
+    rgb += noise;
+  }
+  Clamp01(rgb);
 }
 
 std::mt19937_64 SampleRng(uint64_t seed, int64_t epoch, int64_t index) {

@@ -67,6 +67,8 @@ StatusOr<Sample> MonoDataset::Get(size_t index, int64_t epoch) const {
     resized.convertTo(fl, CV_32F, 1.0 / 255.0);
     clean.push_back(ToTensor(fl));
     if (draw.jitter) ApplyColorJitter(draw, fl);
+    ApplyCameraLook(draw, static_cast<int>(f), fl);
+    const bool altered = draw.jitter || draw.look;
     if (!corruption.empty()) {
       cv::Mat input8;
       fl.convertTo(input8, CV_8U, 255.0);
@@ -74,7 +76,7 @@ StatusOr<Sample> MonoDataset::Get(size_t index, int64_t epoch) const {
       co.seed = corruption_seed + static_cast<uint32_t>(f);
       ASSIGN_OR_RETURN(cv::Mat corrupted, corrupt::Corrupt(input8, corruption, severity, co));
       aug.push_back(ToTensor(corrupted));
-    } else if (draw.jitter) {
+    } else if (altered) {
       aug.push_back(ToTensor(fl));
     } else {
       aug.push_back(clean.back());

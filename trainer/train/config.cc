@@ -88,6 +88,13 @@ const std::vector<Binding>& Bindings() {
       Bind("augment.saturation", &TrainConfig::saturation, "saturation factor range 1 +- x"),
       Bind("augment.hue", &TrainConfig::hue, "hue shift range +- x (turns)"),
       Bind("augment.flip_prob", &TrainConfig::flip_prob, "probability of a horizontal flip"),
+      Bind("augment.grayscale_prob", &TrainConfig::grayscale_prob, "probability of grey network inputs (luma)"),
+      Bind("augment.channel_shuffle_prob", &TrainConfig::channel_shuffle_prob, "probability of permuting the colour channels"),
+      Bind("augment.gamma", &TrainConfig::gamma, "gamma exponent range 1 +- x (0 = off)"),
+      Bind("augment.blur_prob", &TrainConfig::blur_prob, "probability of a Gaussian blur"),
+      Bind("augment.blur_sigma_max", &TrainConfig::blur_sigma_max, "largest blur sigma, pixels (drawn from 0.3)"),
+      Bind("augment.noise_prob", &TrainConfig::noise_prob, "probability of additive Gaussian noise"),
+      Bind("augment.noise_std_max", &TrainConfig::noise_std_max, "largest noise sigma (of 1)"),
       Bind("da.corruptions", &TrainConfig::da_corruptions, "mode da: corruptions drawn per sample, 'all' or a comma list of KITTI-C names"),
       Bind("da.severities", &TrainConfig::da_severities, "mode da: severities drawn per sample (comma list of 1-5)"),
       Bind("da.probability", &TrainConfig::da_probability, "mode da: probability that a sample's inputs are corrupted"),
@@ -290,6 +297,11 @@ Status ValidateConfig(const TrainConfig& c) {
   if (c.mode == "supervised" && c.data_source != "kitti") return bad("train.mode supervised needs data.source kitti (depth ground truth)");
   if (!(c.silog_lambda >= 0 && c.silog_lambda <= 1)) return bad("loss.silog_lambda must be in [0, 1]");
   if (!(c.da_probability >= 0 && c.da_probability <= 1)) return bad("da.probability must be in [0, 1]");
+  for (double p : {c.grayscale_prob, c.channel_shuffle_prob, c.blur_prob, c.noise_prob})
+    if (!(p >= 0 && p <= 1)) return bad("augment.grayscale_prob, channel_shuffle_prob, blur_prob and noise_prob must be in [0, 1]");
+  if (!(c.gamma >= 0 && c.gamma < 1)) return bad("augment.gamma must be in [0, 1)");
+  if (!(c.blur_sigma_max >= 0.3 && c.blur_sigma_max <= 10)) return bad("augment.blur_sigma_max must be in [0.3, 10]");
+  if (!(c.noise_std_max >= 0 && c.noise_std_max <= 1)) return bad("augment.noise_std_max must be in [0, 1]");
   if (!(c.epsilon >= 0)) return bad("scat.epsilon must be >= 0");
   if (!(c.scat_kappa > 0)) return bad("scat.kappa must be positive");
   if (c.ramp_steps < 1 || c.buffer_size < 1 || c.buffer_samples < 0 || c.buffer_push_every_steps < 0) {

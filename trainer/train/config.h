@@ -75,6 +75,13 @@ struct TrainConfig {
   double saturation = 0.2;
   double hue = 0.1;
   double flip_prob = 0.5;
+  double grayscale_prob = 0;  // the camera look (augment.h): off unless set
+  double channel_shuffle_prob = 0;
+  double gamma = 0;
+  double blur_prob = 0;
+  double blur_sigma_max = 1.5;
+  double noise_prob = 0;
+  double noise_std_max = 0.04;
 
   // da.* (mode da: offline corruption augmentation of the network inputs)
   std::string da_corruptions = "all";  // "all" or a comma list of KITTI-C names

@@ -213,6 +213,13 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   dopt.augment_options.saturation = config.saturation;
   dopt.augment_options.hue = config.hue;
   dopt.augment_options.flip_prob = config.flip_prob;
+  dopt.augment_options.grayscale_prob = config.grayscale_prob;
+  dopt.augment_options.channel_shuffle_prob = config.channel_shuffle_prob;
+  dopt.augment_options.gamma = config.gamma;
+  dopt.augment_options.blur_prob = config.blur_prob;
+  dopt.augment_options.blur_sigma_max = config.blur_sigma_max;
+  dopt.augment_options.noise_prob = config.noise_prob;
+  dopt.augment_options.noise_std_max = config.noise_std_max;
   dopt.load_depth_gt = config.mode == "supervised";
   dopt.frame_cache_bytes = static_cast<size_t>(config.frame_cache_mb) << 20;
   if (config.mode == "da") {

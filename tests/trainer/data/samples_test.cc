@@ -126,6 +126,95 @@ TEST(AugmentTest, EachAdjustmentMatchesItsDefinition) {
   EXPECT_NEAR(red.at<cv::Vec3f>(0, 0)[2], 1.0, 1e-5);
 }
 
+TEST(AugmentTest, CameraLookOffDrawsNothingMoreAndOnStaysInRange) {
+  // Off (the default): the engine is left exactly where Monodepth2's draws leave it, so
+  // the draws after it (the da mode's corruption) are unchanged.
+  AugmentOptions off, on;
+  on.noise_prob = 0.5;
+  auto a = SampleRng(3, 1, 5), b = SampleRng(3, 1, 5), c = SampleRng(3, 1, 5);
+  const AugmentDraw d = DrawAugment(off, a);
+  EXPECT_FALSE(d.look);
+  AugmentOptions jitter_only;
+  jitter_only.color_jitter_prob = 0.9;
+  (void)DrawAugment(jitter_only, b);
+  (void)DrawAugment(on, c);
+  const uint64_t next_a = a(), next_b = b(), next_c = c();
+  EXPECT_EQ(next_a, next_b);
+  EXPECT_NE(next_a, next_c);
+  // On: rates and ranges over many draws.
+  on.grayscale_prob = 0.2;
+  on.channel_shuffle_prob = 0.5;
+  on.gamma = 0.3;
+  on.blur_prob = 0.3;
+  on.blur_sigma_max = 1.0;
+  on.noise_prob = 0.4;
+  on.noise_std_max = 0.03;
+  int grey = 0, shuffled = 0, blurred = 0, noisy = 0;
+  for (int i = 0; i < 2000; ++i) {
+    auto rng = SampleRng(1, 0, i);
+    const AugmentDraw x = DrawAugment(on, rng);
+    EXPECT_TRUE(x.look);
+    grey += x.grayscale;
+    shuffled += x.channels != std::array<int, 3>{0, 1, 2};
+    blurred += x.blur_sigma > 0;
+    noisy += x.noise_std > 0;
+    EXPECT_GE(x.gamma, 0.7);
+    EXPECT_LE(x.gamma, 1.3);
+    if (x.blur_sigma > 0) {
+      EXPECT_GE(x.blur_sigma, 0.3);
+      EXPECT_LE(x.blur_sigma, 1.0);
+    }
+    EXPECT_LE(x.noise_std, 0.03);
+  }
+  EXPECT_NEAR(grey / 2000.0, 0.2, 0.03);
+  EXPECT_NEAR(shuffled / 2000.0, 0.5 * 5.0 / 6.0, 0.04);  // one permutation in six is the identity
+  EXPECT_NEAR(blurred / 2000.0, 0.3, 0.03);
+  EXPECT_NEAR(noisy / 2000.0, 0.4, 0.03);
+}
+
+TEST(AugmentTest, CameraLookAdjustmentsMatchTheirDefinitions) {
+  const cv::Mat img(6, 6, CV_32FC3, cv::Scalar(0.2, 0.4, 0.6));  // RGB
+  AugmentDraw d;
+  d.look = true;
+  d.gamma = 2.0;
+  cv::Mat g = img.clone();
+  ApplyCameraLook(d, 0, g);
+  EXPECT_NEAR(g.at<cv::Vec3f>(2, 2)[0], 0.04, 1e-6);
+  EXPECT_NEAR(g.at<cv::Vec3f>(2, 2)[2], 0.36, 1e-6);
+  d.gamma = 1;
+  d.channels = {2, 0, 1};
+  cv::Mat p = img.clone();
+  ApplyCameraLook(d, 0, p);
+  EXPECT_NEAR(p.at<cv::Vec3f>(0, 0)[0], 0.6, 1e-6);
+  EXPECT_NEAR(p.at<cv::Vec3f>(0, 0)[1], 0.2, 1e-6);
+  EXPECT_NEAR(p.at<cv::Vec3f>(0, 0)[2], 0.4, 1e-6);
+  d.channels = {0, 1, 2};
+  d.grayscale = true;
+  cv::Mat y = img.clone();
+  ApplyCameraLook(d, 0, y);
+  const float luma = 0.299f * 0.2f + 0.587f * 0.4f + 0.114f * 0.6f;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(y.at<cv::Vec3f>(3, 3)[c], luma, 1e-5);
+  // Noise: fresh per frame, of the drawn σ, and the same again for the same frame.
+  d.grayscale = false;
+  d.noise_std = 0.02;
+  d.noise_seed = 99;
+  cv::Mat big(64, 64, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5)), n0 = big.clone(), n0b = big.clone(), n1 = big.clone();
+  ApplyCameraLook(d, 0, n0);
+  ApplyCameraLook(d, 0, n0b);
+  ApplyCameraLook(d, 1, n1);
+  EXPECT_EQ(cv::norm(n0, n0b, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(n0, n1, cv::NORM_INF), 0.0);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(n0.reshape(1), mean, stddev);
+  EXPECT_NEAR(stddev[0], 0.02, 0.002);
+  EXPECT_NEAR(mean[0], 0.5, 0.002);
+  // Nothing happens without `look`.
+  d.look = false;
+  cv::Mat same = img.clone();
+  ApplyCameraLook(d, 0, same);
+  EXPECT_EQ(cv::norm(same, img, cv::NORM_INF), 0.0);
+}
+
 // Frames with a left-to-right ramp in blue (so a flip is visible) and red 40 + 5 i (which frame).
 SampleList RampSamples(const testing::TempDir& dir, int n) {
   SampleList list;
