@@ -19,6 +19,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev openssl
   # python client and its tests
   python3 python3-grpcio python3-protobuf python3-numpy
+  # the client as an installable wheel (built offline) and its virtual-environment test
+  python3-pip python3-setuptools python3-wheel python3-venv
 )
 
 missing=()

@@ -199,6 +199,27 @@ TEST_F(ServeClientE2E, ClientsMetricsAndCleanStop) {
     ADD_FAILURE() << "no /usr/bin/python3 or no generated stubs in " << stubs;
   }
 
+  // The same client installed as a package: the wheel the build made, into a fresh virtual
+  // environment (Debian's grpcio/protobuf through --system-site-packages; no index), run
+  // from outside the repository so that only the installed copy can be imported.
+  const std::string wheel = fs::path(bin_).parent_path().string() + "/python_dist/scatdepth_client-0.1.0-py3-none-any.whl";
+  ASSERT_TRUE(fs::exists(wheel)) << "the build did not make " << wheel << " (target scat_python_wheel)";
+  const std::string venv = tmp_ / "venv";
+  Outcome mk = Shell("/usr/bin/python3 -m venv --system-site-packages " + venv + " && " + venv +
+                     "/bin/pip install --quiet --no-index " + wheel);
+  ASSERT_EQ(mk.code, 0) << mk.output;
+  Outcome where = Shell("cd " + tmp_.path() + " && " + venv + "/bin/python -c 'import scatdepth_client; print(scatdepth_client.__file__)'");
+  ASSERT_EQ(where.code, 0) << where.output;
+  EXPECT_NE(where.output.find(venv + "/lib/"), std::string::npos) << where.output;
+  Outcome vhealth = Shell("cd " + tmp_.path() + " && " + venv + "/bin/scatdepth-client --server " + server_ + " health");
+  EXPECT_EQ(vhealth.code, 0) << vhealth.output;
+  Outcome vest = Shell("cd " + tmp_.path() + " && " + venv + "/bin/scatdepth-client --server " + server_ +
+                       " estimate --input " + fs::absolute(frame_).string() + " --output " + tmp_ / "venv_out" + " --format npy");
+  ASSERT_EQ(vest.code, 0) << vest.output;
+  auto vnpy = ReadNpy(tmp_ / "venv_out/frame.npy");
+  ASSERT_TRUE(vnpy.ok()) << vnpy.status();
+  EXPECT_LT((*vnpy - *npy).abs().max().item<float>(), 1e-6);
+
   // probe: the live probe's latest result (its one run starts once the server is ready).
   Outcome probe;
   for (int i = 0; i < 200; ++i) {
