@@ -18,8 +18,13 @@ WORKDIR /src
 COPY scripts/setup.sh scripts/setup.sh
 RUN bash scripts/setup.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSCAT_BUILD_TESTS=OFF -DSCAT_BUILD_BENCH=OFF \
- && cmake --build /build -j "$(nproc)" \
+# A ccache mounted at build time (test-image.sh) is the host's: compare compilers by content,
+# since the same compiler package unpacked here has other file times.
+ENV CCACHE_COMPILERCHECK=content
+# The build folder inside the sources, as CI has it, so that a ccache mounted at build time
+# (test-image.sh) hits on what the host has compiled.
+RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSCAT_BUILD_TESTS=OFF -DSCAT_BUILD_BENCH=OFF \
+ && cmake --build build -j "$(nproc)" \
       --target scat-serve scat-client scat-train scat-eval scat-synth scat-corrupt scat-export \
                scat-calibrate scat-video-frames scat-inspect
 
@@ -40,7 +45,7 @@ RUN apt-get update -q \
  && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin scat
 
 FROM runtime AS serve
-COPY --from=builder /build/bin/scat-serve /build/bin/scat-client /build/bin/scat-inspect /usr/local/bin/
+COPY --from=builder /src/build/bin/scat-serve /src/build/bin/scat-client /src/build/bin/scat-inspect /usr/local/bin/
 COPY models/default.ckpt /models/default.ckpt
 # Model and config are overridable: mount a volume on /models (or set SCAT_MODEL), and a YAML
 # file as SCAT_CONFIG (flags below override it; docs/server.md lists every option).
@@ -61,8 +66,8 @@ HEALTHCHECK --interval=10s --timeout=5s --start-period=60s --retries=3 \
 ENTRYPOINT ["/bin/sh", "-c", "exec /usr/local/bin/scat-serve --model \"$SCAT_MODEL\" --host 0.0.0.0 --port \"$SCAT_PORT\" --metrics-host 0.0.0.0 --metrics-port \"$SCAT_METRICS_PORT\" ${SCAT_CONFIG:+--config \"$SCAT_CONFIG\"} $SCAT_EXTRA_ARGS \"$@\"", "scat-serve"]
 
 FROM runtime AS train
-COPY --from=builder /build/bin/scat-train /build/bin/scat-eval /build/bin/scat-synth /build/bin/scat-corrupt \
-     /build/bin/scat-export /build/bin/scat-calibrate /build/bin/scat-video-frames /build/bin/scat-inspect \
+COPY --from=builder /src/build/bin/scat-train /src/build/bin/scat-eval /src/build/bin/scat-synth /src/build/bin/scat-corrupt \
+     /src/build/bin/scat-export /src/build/bin/scat-calibrate /src/build/bin/scat-video-frames /src/build/bin/scat-inspect \
      /usr/local/bin/
 USER 10001:10001
 WORKDIR /work
