@@ -11,14 +11,16 @@ std::vector<torch::Tensor> DepthNetImpl::forward(const torch::Tensor& images) {
   return decoder->forward(encoder->forward(images));
 }
 
-PoseNetImpl::PoseNetImpl(int num_layers) {
+PoseNetImpl::PoseNetImpl(int num_layers, double translation_gain) : translation_gain_(translation_gain) {
   encoder = register_module("encoder", ResnetEncoder(num_layers, 2));
   decoder = register_module("decoder", PoseDecoder(encoder->num_ch_enc()[4], 2));
 }
 
 PosePrediction PoseNetImpl::forward(const torch::Tensor& earlier, const torch::Tensor& later) {
   auto [axisangle, translation] = decoder->forward(encoder->forward(torch::cat({earlier, later}, 1)));
-  return {axisangle.select(1, 0), translation.select(1, 0)};
+  translation = translation.select(1, 0);
+  if (translation_gain_ != 1.0) translation = translation * translation_gain_;
+  return {axisangle.select(1, 0), translation};
 }
 
 }  // namespace scat

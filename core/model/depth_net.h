@@ -43,7 +43,13 @@ struct PosePrediction {
 class PoseNetImpl : public torch::nn::Module {
  public:
   // Monodepth2 uses a ResNet-18 pose encoder whatever the depth encoder is. Default: 18.
-  explicit PoseNetImpl(int num_layers = 18);
+  // translation_gain multiplies the decoder's translation (already x0.01 as Monodepth2's):
+  // 1 (the default) is Monodepth2; a larger gain lets the network reach metric translations
+  // of a metre per frame, which x0.01 alone makes it learn about a millimetre per step
+  // (supervised pose pre-training, loss.pose_weight). Not a parameter: not saved with the
+  // weights; the trainer sets it from model.pose_translation_gain.
+  explicit PoseNetImpl(int num_layers = 18, double translation_gain = 1.0);
+  double translation_gain() const { return translation_gain_; }
 
   // earlier, later: (B, 3, H, W) in temporal order (for source −1: [I_-1, I_0]; for +1:
   // [I_0, I_+1]). Returns the first of the decoder's two predictions.
@@ -51,6 +57,9 @@ class PoseNetImpl : public torch::nn::Module {
 
   ResnetEncoder encoder{nullptr};
   PoseDecoder decoder{nullptr};
+
+ private:
+  double translation_gain_ = 1.0;
 };
 TORCH_MODULE(PoseNet);
 

@@ -91,6 +91,22 @@ StatusOr<Sample> MonoDataset::Get(size_t index, int64_t epoch) const {
     out.stereo_T = torch::eye(4);
     out.stereo_T[0][3] = static_cast<float>(draw.flip ? -ref.stereo_tx : ref.stereo_tx);
   }
+  if (options_.load_poses) {
+    if (ref.source_transforms.size() + 1 != ref.frames.size()) {
+      return FailedPreconditionError("sample '" + ref.label + "' has no exact poses (a poses.txt in its drive folder)");
+    }
+    auto T = torch::eye(4).repeat({static_cast<int64_t>(ref.source_transforms.size()), 1, 1});
+    for (size_t i = 0; i < ref.source_transforms.size(); ++i) {
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 4; ++c) T[static_cast<int64_t>(i)][r][c] = static_cast<float>(ref.source_transforms[i][4 * r + c]);
+      }
+    }
+    if (draw.flip) {
+      auto M = torch::diag(torch::tensor({-1.f, 1.f, 1.f, 1.f}));
+      T = torch::matmul(torch::matmul(M, T), M);
+    }
+    out.source_T = T;
+  }
   if (options_.load_depth_gt) {
     if (ref.depth_gt.empty()) return FailedPreconditionError("sample '" + ref.label + "' has no depth ground truth path");
     ASSIGN_OR_RETURN(cv::Mat gt, ReadDepthPng(ref.depth_gt));
@@ -128,6 +144,7 @@ StatusOr<Batch> Collate(const std::vector<Sample>& samples) {
   };
   RETURN_IF_ERROR(stack_optional(&Sample::stereo_T, "a stereo frame", &b.stereo_T));
   RETURN_IF_ERROR(stack_optional(&Sample::depth_gt, "depth ground truth", &b.depth_gt));
+  RETURN_IF_ERROR(stack_optional(&Sample::source_T, "exact poses", &b.source_T));
   for (size_t s = 0; s < samples[0].target_pyramid.size(); ++s) {
     std::vector<torch::Tensor> level;
     for (const auto& x : samples) level.push_back(x.target_pyramid[s]);
@@ -144,6 +161,7 @@ Batch Batch::To(const torch::Device& device) const {
   b.inv_K = inv_K.to(device, true);
   if (depth_gt.defined()) b.depth_gt = depth_gt.to(device, true);
   if (stereo_T.defined()) b.stereo_T = stereo_T.to(device, true);
+  if (source_T.defined()) b.source_T = source_T.to(device, true);
   for (const auto& t : target_pyramid) b.target_pyramid.push_back(t.to(device, true));
   return b;
 }

@@ -55,6 +55,9 @@ struct DatasetOptions {
   // Read the target's annotated depth into Sample::depth_gt (supervised training). Default:
   // false.
   bool load_depth_gt = false;
+  // Put the exact target → source transforms (SampleRef::source_transforms) into
+  // Sample::source_T (pose supervision). Default: false.
+  bool load_poses = false;
   // Memory for decoded, resized frames (frame_cache.h); 0 decodes every frame every time.
   // Default: 1 GiB (about 11,000 frames at 320x96, 2,800 at 640x192).
   size_t frame_cache_bytes = size_t{1} << 30;
@@ -69,6 +72,9 @@ struct Sample {
   // (4, 4) target → stereo partner, translation x = SampleRef::stereo_tx (negated by a flip,
   // which swaps the cameras' sides); undefined without the stereo frame.
   torch::Tensor stereo_T;
+  // (S, 4, 4) exact target → source transforms in metres, one per source frame in frame-id
+  // order; a flip mirrors them (M·T·M, M = diag(−1, 1, 1, 1)). load_poses only.
+  torch::Tensor source_T;
 };
 
 struct Batch {
@@ -77,6 +83,7 @@ struct Batch {
   torch::Tensor K, inv_K;                     // (B, 4, 4)
   torch::Tensor depth_gt;                     // (B, 1, H, W) when the samples have it
   torch::Tensor stereo_T;                     // (B, 4, 4) when the samples have a stereo frame
+  torch::Tensor source_T;                     // (B, S, 4, 4) when the samples have exact poses
   int64_t size() const { return frames.size(0); }
   // A copy on `device` (non-blocking where the backend allows).
   Batch To(const torch::Device& device) const;

@@ -11,6 +11,7 @@
 #include "core/io/image.h"
 #include "core/kitti/calib.h"
 #include "core/kitti/layout.h"
+#include "core/kitti/poses.h"
 
 namespace scat::train {
 namespace fs = std::filesystem;
@@ -37,6 +38,17 @@ bool Exists(const std::string& p) {
   return fs::is_regular_file(p, ec);
 }
 
+// [I | (x, 0, 0)]: a camera's coordinates → those of a camera x metres to its left.
+kitti::Mat34 TranslationX(double x) { return {1, 0, 0, x, 0, 1, 0, 0, 0, 0, 1, 0}; }
+
+// inv(pose_source) · pose_target of the left camera, moved to the right camera by
+// right_offset (the right camera's pose is the left's · [I | (baseline, 0, 0)]).
+kitti::Mat34 TargetToSource(const kitti::Mat34& target, const kitti::Mat34& source, double right_offset) {
+  kitti::Mat34 t = kitti::Compose(kitti::InverseRigid(source), target);
+  if (right_offset == 0) return t;
+  return kitti::Compose(kitti::InverseRigid(TranslationX(right_offset)), kitti::Compose(t, TranslationX(right_offset)));
+}
+
 }  // namespace
 
 StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kitti::SplitEntry>& entries,
@@ -55,6 +67,20 @@ StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kit
       return NotFoundError("camera " + std::to_string(camera) + " is not in " + kitti::CamToCamPath(root, date));
     }
     return &cam->second;
+  };
+  // poses.txt by folder; an empty list when the folder has none.
+  std::map<std::string, std::vector<kitti::Mat34>> poses_by_folder;
+  auto poses_of = [&](const std::string& folder) -> StatusOr<const std::vector<kitti::Mat34>*> {
+    auto it = poses_by_folder.find(folder);
+    if (it == poses_by_folder.end()) {
+      std::vector<kitti::Mat34> poses;
+      const std::string path = kitti::PosesPath(root, folder);
+      if (Exists(path)) {
+        ASSIGN_OR_RETURN(poses, kitti::ReadPoses(path));
+      }
+      it = poses_by_folder.emplace(folder, std::move(poses)).first;
+    }
+    return &it->second;
   };
   SampleList out;
   for (const auto& e : entries) {
@@ -84,6 +110,28 @@ StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kit
       s.frames.push_back(std::move(path));
     }
     if (complete) {
+      ASSIGN_OR_RETURN(const std::vector<kitti::Mat34>* poses, poses_of(e.folder));
+      if (!poses->empty()) {
+        double right_offset = 0;  // the right camera sits this far along the left camera's x
+        if (e.side == 'r') {
+          ASSIGN_OR_RETURN(const kitti::RectifiedCamera* left, camera_of(date, kitti::CameraOfSide('l')));
+          right_offset = left->P_rect[3] / left->P_rect[0] - cam->P_rect[3] / cam->P_rect[0];
+        }
+        const int n = static_cast<int>(poses->size());
+        for (size_t i = 1; i < frame_ids.size(); ++i) {
+          const int id = frame_ids[i];
+          if (id == kStereoFrameId) {
+            s.source_transforms.push_back(TranslationX(e.side == 'l' ? -s.stereo_baseline_m : s.stereo_baseline_m));
+            continue;
+          }
+          if (e.frame < 0 || e.frame >= n || e.frame + id < 0 || e.frame + id >= n) {
+            return InvalidArgumentError(kitti::PosesPath(root, e.folder) + " has " + std::to_string(n) +
+                                        " poses; sample '" + s.label + "' needs frames " + std::to_string(e.frame) +
+                                        " and " + std::to_string(e.frame + id));
+          }
+          s.source_transforms.push_back(TargetToSource((*poses)[e.frame], (*poses)[e.frame + id], right_offset));
+        }
+      }
       out.samples.push_back(std::move(s));
     } else {
       ++out.skipped_missing_neighbours;
@@ -110,25 +158,29 @@ StatusOr<NormalizedIntrinsics> ReadVideoIntrinsics(const std::string& path) {
   return InvalidArgumentError(path + ": no 'fx fy cx cy width height' line");
 }
 
-StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::string& intrinsics_path,
-                                        const std::vector<int>& frame_ids) {
-  RETURN_IF_ERROR(CheckFrameIds(frame_ids));
-  if (HasStereoFrame(frame_ids)) return InvalidArgumentError("a video folder has one camera: no stereo frame 's'");
-  ASSIGN_OR_RETURN(auto intrinsics, ReadVideoIntrinsics(intrinsics_path));
-  std::vector<std::string> files;
+namespace {
+
+// The PNG/JPEG files of `folder` sorted by name, and its subfolders sorted by name.
+Status ListFolder(const std::string& folder, std::vector<std::string>* files, std::vector<std::string>* subfolders) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
-    if (entry.is_regular_file() && HasImageExtension(entry.path().string())) files.push_back(entry.path().string());
+    if (entry.is_regular_file() && HasImageExtension(entry.path().string())) files->push_back(entry.path().string());
+    if (entry.is_directory()) subfolders->push_back(entry.path().string());
   }
   if (ec) return NotFoundError("cannot read video folder " + folder + ": " + ec.message());
-  if (files.empty()) return NotFoundError("no PNG/JPEG frames in " + folder);
-  std::sort(files.begin(), files.end());
-  SampleList out;
+  std::sort(files->begin(), files->end());
+  std::sort(subfolders->begin(), subfolders->end());
+  return Status::Ok();
+}
+
+// Samples of one drive's frames (sorted), appended to `out`.
+void AppendVideoSamples(const std::vector<std::string>& files, const NormalizedIntrinsics& intrinsics,
+                        const std::vector<int>& frame_ids, const std::string& label_prefix, SampleList* out) {
   const int n = static_cast<int>(files.size());
   for (int i = 0; i < n; ++i) {
     SampleRef s;
     s.intrinsics = intrinsics;
-    s.label = fs::path(files[i]).filename().string();
+    s.label = label_prefix + fs::path(files[i]).filename().string();
     bool complete = true;
     for (int id : frame_ids) {
       if (i + id < 0 || i + id >= n) {
@@ -138,11 +190,38 @@ StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::st
       s.frames.push_back(files[i + id]);
     }
     if (complete) {
-      out.samples.push_back(std::move(s));
+      out->samples.push_back(std::move(s));
     } else {
-      ++out.skipped_missing_neighbours;
+      ++out->skipped_missing_neighbours;
     }
   }
+}
+
+}  // namespace
+
+StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::string& intrinsics_path,
+                                        const std::vector<int>& frame_ids) {
+  RETURN_IF_ERROR(CheckFrameIds(frame_ids));
+  if (HasStereoFrame(frame_ids)) return InvalidArgumentError("a video folder has one camera: no stereo frame 's'");
+  std::vector<std::string> files, subfolders;
+  RETURN_IF_ERROR(ListFolder(folder, &files, &subfolders));
+  SampleList out;
+  if (files.empty()) {  // one drive per subfolder
+    for (const auto& sub : subfolders) {
+      std::vector<std::string> sub_files, ignored;
+      RETURN_IF_ERROR(ListFolder(sub, &sub_files, &ignored));
+      if (sub_files.empty()) continue;
+      const std::string own = sub + "/intrinsics.txt";
+      ASSIGN_OR_RETURN(auto intrinsics, ReadVideoIntrinsics(Exists(own) ? own : intrinsics_path));
+      AppendVideoSamples(sub_files, intrinsics, frame_ids, fs::path(sub).filename().string() + "/", &out);
+    }
+    if (out.samples.empty() && out.skipped_missing_neighbours == 0) {
+      return NotFoundError("no PNG/JPEG frames in " + folder + " or its subfolders");
+    }
+    return out;
+  }
+  ASSIGN_OR_RETURN(auto intrinsics, ReadVideoIntrinsics(intrinsics_path));
+  AppendVideoSamples(files, intrinsics, frame_ids, "", &out);
   return out;
 }
 

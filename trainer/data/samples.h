@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/geometry/intrinsics.h"
+#include "core/kitti/calib.h"
 #include "core/kitti/split.h"
 #include "core/util/status.h"
 
@@ -39,6 +40,13 @@ struct SampleRef {
   // With the stereo frame: the cameras' distance in metres from the calibration's P_rect
   // (KITTI 2011_09_26: 0.533). Default: 0.
   double stereo_baseline_m = 0;
+  // Exact target → source transforms in metres, one per entry of `frames` after the target, in
+  // the pose network's convention (a point in the target camera's coordinates to the source
+  // camera's: inv(pose_source) · pose_target), when the drive has a poses.txt (TinyCity; the
+  // right camera's poses are the left camera's moved by the calibrated baseline); empty
+  // otherwise. The stereo source's entry is the fixed stereo transform in metres. Read only by
+  // pose supervision (DatasetOptions::load_poses).
+  std::vector<kitti::Mat34> source_transforms;
 };
 
 struct SampleList {
@@ -69,7 +77,9 @@ constexpr double kDefaultStereoBaseline = 0.1;
 // INVALID_ARGUMENT when frame_ids is empty or does not start with 0, NOT_FOUND when a
 // calibration file or a target frame is missing (naming it). With kStereoFrameId in
 // frame_ids, the other camera's frame of the same time is a source (missing: skipped and
-// counted, like a missing neighbour) with SampleRef::stereo_tx = ∓stereo_baseline.
+// counted, like a missing neighbour) with SampleRef::stereo_tx = ∓stereo_baseline. A drive
+// folder with a poses.txt gives SampleRef::source_transforms (INVALID_ARGUMENT when it does
+// not parse or has fewer lines than the drive's frames that the samples use).
 StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kitti::SplitEntry>& entries,
                                   const std::vector<int>& frame_ids,
                                   double stereo_baseline = kDefaultStereoBaseline);
@@ -79,8 +89,12 @@ StatusOr<SampleList> KittiSamples(const std::string& root, const std::vector<kit
 // otherwise.
 StatusOr<NormalizedIntrinsics> ReadVideoIntrinsics(const std::string& path);
 
-// Every frame of `folder` (PNG/JPEG, sorted by name) whose neighbours exist. NOT_FOUND when
-// the folder has no images, INVALID_ARGUMENT for kStereoFrameId (one camera).
+// Every frame of `folder` (PNG/JPEG, sorted by name) whose neighbours exist, with the
+// intrinsics of `intrinsics_path`. A folder without images whose subfolders hold them (one
+// drive each, as several scat-video-frames outputs side by side) gives every subfolder's
+// samples, subfolders in name order, each with its own `intrinsics.txt` (or `intrinsics_path`
+// when it has none); neighbours never cross from one subfolder to the next. NOT_FOUND when
+// neither has images, INVALID_ARGUMENT for kStereoFrameId (one camera).
 StatusOr<SampleList> VideoFolderSamples(const std::string& folder, const std::string& intrinsics_path,
                                         const std::vector<int>& frame_ids);
 

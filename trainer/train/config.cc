@@ -52,6 +52,7 @@ const std::vector<Binding>& Bindings() {
       Bind("model.height", &TrainConfig::height, "training height in pixels (multiple of 32)"),
       Bind("model.min_depth", &TrainConfig::min_depth, "disp_to_depth minimum depth"),
       Bind("model.max_depth", &TrainConfig::max_depth, "disp_to_depth maximum depth"),
+      Bind("model.pose_translation_gain", &TrainConfig::pose_translation_gain, "multiplies the pose network's translation (1 = Monodepth2's x0.01 output); 100 makes metric pre-training on exact poses feasible; must match the init checkpoint's"),
       Bind("model.init_checkpoint", &TrainConfig::init_checkpoint, "start from the weights of this .ckpt (fine-tuning); empty = random init"),
       Bind("train.mode", &TrainConfig::mode, "training mode: baseline | da (corrupted inputs) | ada (vanilla adversarial) | scat | supervised (exact depth)"),
       Bind("train.batch_size", &TrainConfig::batch_size, "samples per step"),
@@ -82,6 +83,7 @@ const std::vector<Binding>& Bindings() {
       Bind("loss.smoothness_weight", &TrainConfig::smoothness_weight, "edge-aware smoothness weight (divided by 2^scale)"),
       Bind("loss.identity_noise", &TrainConfig::identity_noise, "std of the tie-break noise on identity errors; 0 = none"),
       Bind("loss.silog_lambda", &TrainConfig::silog_lambda, "mode supervised: lambda of the scale-invariant log loss (1 = scale ignored)"),
+      Bind("loss.pose_weight", &TrainConfig::pose_weight, "mode supervised: weight of the exact-pose loss (TinyCity poses.txt); > 0 trains a pose network, saved in the checkpoints"),
       Bind("augment.color_jitter_prob", &TrainConfig::color_jitter_prob, "probability of colour jitter (same on all frames)"),
       Bind("augment.brightness", &TrainConfig::brightness, "brightness factor range 1 +- x"),
       Bind("augment.contrast", &TrainConfig::contrast, "contrast factor range 1 +- x"),
@@ -296,6 +298,9 @@ Status ValidateConfig(const TrainConfig& c) {
   }
   if (c.mode == "supervised" && c.data_source != "kitti") return bad("train.mode supervised needs data.source kitti (depth ground truth)");
   if (!(c.silog_lambda >= 0 && c.silog_lambda <= 1)) return bad("loss.silog_lambda must be in [0, 1]");
+  if (!(c.pose_weight >= 0)) return bad("loss.pose_weight must be >= 0");
+  if (!(c.pose_translation_gain > 0)) return bad("model.pose_translation_gain must be > 0");
+  if (c.pose_weight > 0 && c.mode != "supervised") return bad("loss.pose_weight is for mode supervised (exact poses)");
   if (!(c.da_probability >= 0 && c.da_probability <= 1)) return bad("da.probability must be in [0, 1]");
   for (double p : {c.grayscale_prob, c.channel_shuffle_prob, c.blur_prob, c.noise_prob})
     if (!(p >= 0 && p <= 1)) return bad("augment.grayscale_prob, channel_shuffle_prob, blur_prob and noise_prob must be in [0, 1]");
@@ -337,7 +342,7 @@ Status ValidateConfig(const TrainConfig& c) {
     return bad("train.stereo_warmup_steps needs the stereo frame 's' in data.frame_ids");
   }
   if (c.freeze_depth_steps > 0 && !TrainsPoseNetwork(c, ids)) {
-    return bad("train.freeze_depth_steps trains only the pose network, and this run has none (mode supervised, or no "
+    return bad("train.freeze_depth_steps trains only the pose network, and this run has none (mode supervised without loss.pose_weight, or no "
                "temporal frame in data.frame_ids)");
   }
   return Status::Ok();
@@ -354,7 +359,7 @@ std::string ScheduleWarning(const TrainConfig& config, int64_t batches_per_epoch
 }
 
 bool TrainsPoseNetwork(const TrainConfig& config, const std::vector<int>& frame_ids) {
-  return config.mode != "supervised" && HasTemporalSource(frame_ids);
+  return (config.mode != "supervised" || config.pose_weight > 0) && HasTemporalSource(frame_ids);
 }
 
 nlohmann::json ConfigToJson(const TrainConfig& config) {

@@ -40,6 +40,7 @@ struct TrainConfig {
   int height = 192;
   double min_depth = 0.1;
   double max_depth = 100.0;
+  double pose_translation_gain = 1.0;  // PoseNet translation_gain (1 = Monodepth2)
   std::string init_checkpoint;  // start from these weights (fine-tuning); empty = random init
 
   // train.*
@@ -67,6 +68,7 @@ struct TrainConfig {
   double smoothness_weight = 1e-3;
   double identity_noise = 1e-5;
   double silog_lambda = 0.85;  // mode supervised: variance weight of the scale-invariant log loss
+  double pose_weight = 0;      // mode supervised: weight of the exact-pose loss; > 0 trains a pose network
 
   // augment.*
   double color_jitter_prob = 0.5;
@@ -164,8 +166,9 @@ StatusOr<std::vector<int>> ParseFrameIds(const std::string& text);
 std::string ScheduleWarning(const TrainConfig& config, int64_t batches_per_epoch, int64_t total_steps);
 
 // Whether the run has a pose network: a self-supervised mode with a temporal source in
-// `frame_ids`. Mode supervised and stereo-only runs ("0,s") build none, and their
-// checkpoints hold none (metadata has_pose false).
+// `frame_ids`, or mode supervised with loss.pose_weight > 0 and a temporal source. Plain
+// mode supervised and stereo-only runs ("0,s") build none, and their checkpoints hold none
+// (metadata has_pose false).
 bool TrainsPoseNetwork(const TrainConfig& config, const std::vector<int>& frame_ids);
 
 }  // namespace scat::train

@@ -29,9 +29,7 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
       continue;
     }
     auto source_in = inputs.select(1, static_cast<int64_t>(i)).contiguous(format);
-    const bool earlier = frame_ids[i] < 0;
-    auto p = earlier ? pose->forward(source_in, target_in) : pose->forward(target_in, source_in);
-    out.transforms.push_back(TransformFromParameters(p.axisangle, p.translation, /*invert=*/earlier));
+    out.transforms.push_back(PoseTransform(pose, target_in, source_in, frame_ids[i]));
     auto& term = stereo_warmup ? temporal : in;
     term.sources.push_back(source);
     term.transforms.push_back(out.transforms.back());
@@ -45,6 +43,12 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
     out.loss.total = out.loss.total + loss::MonodepthLoss(temporal, pose_only).total;
   }
   return out;
+}
+
+torch::Tensor PoseTransform(PoseNet& pose, const torch::Tensor& target_in, const torch::Tensor& source_in, int frame_id) {
+  const bool earlier = frame_id < 0;
+  auto p = earlier ? pose->forward(source_in, target_in) : pose->forward(target_in, source_in);
+  return TransformFromParameters(p.axisangle, p.translation, /*invert=*/earlier);
 }
 
 std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose) {

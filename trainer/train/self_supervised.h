@@ -43,6 +43,11 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
                                            torch::MemoryFormat format = torch::MemoryFormat::Contiguous,
                                            bool stereo_warmup = false);
 
+// The pose network's target → source transform for a temporal source with frame id
+// `frame_id` (≠ 0): pose(source, target) inverted when frame_id < 0, else pose(target,
+// source) (Monodepth2's ordering). (B, 4, 4).
+torch::Tensor PoseTransform(PoseNet& pose, const torch::Tensor& target_in, const torch::Tensor& source_in, int frame_id);
+
 // θ: the depth network's parameters, then the pose network's (none when `pose` is empty).
 std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose);
 

@@ -1,16 +1,22 @@
-// The `supervised` mode: depth only, against the target's exact depth (TinyCity's annotated
-// PNGs; any KITTI-layout set with proj_depth/groundtruth). For each decoder scale the
+// The `supervised` mode: depth against the target's exact depth (TinyCity's annotated PNGs;
+// any KITTI-layout set with proj_depth/groundtruth) and, with loss.pose_weight > 0, the pose
+// network against the exact poses (TinyCity's poses.txt). For each decoder scale the
 // disparity is upsampled to full resolution, turned into depth (DispToDepth with
 // model.min_depth/max_depth) and compared with loss::ScaleInvariantLogLoss (λ =
-// loss.silog_lambda); the loss is the mean over scales. Adam over the depth network only: the
-// trainer builds no pose network for this mode (TrainsPoseNetwork), so its checkpoints hold
-// none and a later self-supervised stage starts one fresh.
+// loss.silog_lambda); the depth loss is the mean over scales. The pose loss
+// (loss::PoseSupervisionLoss) is the mean over the temporal sources, times loss.pose_weight.
+// One Adam over both networks. Without loss.pose_weight the trainer builds no pose network
+// (TrainsPoseNetwork), so the checkpoints hold none and a later self-supervised stage starts
+// one fresh; with it, they hold the pre-trained one. While the depth network is frozen
+// (train.freeze_depth_steps) its forward pass and loss are skipped: the step trains the pose
+// network alone.
 //
-// It exists to give the from-scratch default model a depth prior fast on synthetic data
-// before self-supervised fine-tuning on real frames (scripts/train-default.sh).
+// It exists to give the default model a depth prior, and its pose network a motion prior,
+// fast on synthetic data before self-supervised training on real video.
 #include <torch/torch.h>
 
 #include "core/loss/depth_supervision.h"
+#include "core/loss/pose_supervision.h"
 #include "core/model/disp_to_depth.h"
 #include "trainer/train/mode.h"
 #include "trainer/train/optimizer_state.h"
@@ -26,33 +32,32 @@ class SupervisedMode : public TrainingMode {
   explicit SupervisedMode(ModeContext c)
       : c_(std::move(c)),
         format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
-        adam_(c_.depth->parameters(), torch::optim::AdamOptions(c_.config.learning_rate)) {
-    if (c_.config.channels_last) ToChannelsLast(*c_.depth);
+        pose_(c_.config.pose_weight > 0 ? c_.pose : PoseNet(nullptr)),
+        adam_(NetworkParameters(c_.depth, pose_), torch::optim::AdamOptions(c_.config.learning_rate)) {
+    if (c_.config.channels_last) {
+      ToChannelsLast(*c_.depth);
+      if (pose_) ToChannelsLast(*pose_);
+    }
   }
 
   std::string name() const override { return "supervised"; }
 
   StatusOr<StepStats> Step(const Batch& batch) override {
-    if (!batch.depth_gt.defined()) return FailedPreconditionError("supervised mode needs depth ground truth in the batch");
+    const bool depth_frozen = steps_ < c_.config.freeze_depth_steps;
+    if (!depth_frozen && !batch.depth_gt.defined()) {
+      return FailedPreconditionError("supervised mode needs depth ground truth in the batch");
+    }
+    if (pose_ && !batch.source_T.defined()) {
+      return FailedPreconditionError("loss.pose_weight needs exact poses in the batch (poses.txt in each drive folder)");
+    }
     StepStats stats;
     try {
-      PrepareDepthNetwork(c_.depth, c_.config, /*frozen=*/false);
+      PrepareDepthNetwork(c_.depth, c_.config, depth_frozen);
+      if (pose_) pose_->train();
       const auto t0 = std::chrono::steady_clock::now();
-      const auto disparities = c_.depth->forward(batch.frames_aug.select(1, 0).contiguous(format_));
-      const int64_t H = batch.depth_gt.size(2), W = batch.depth_gt.size(3);
-      torch::Tensor total = torch::zeros({}, batch.depth_gt.options());
-      const int scales = std::min<int>(c_.config.num_scales, static_cast<int>(disparities.size()));
-      for (int s = 0; s < scales; ++s) {
-        auto disp = F::interpolate(disparities[s], F::InterpolateFuncOptions()
-                                                       .size(std::vector<int64_t>{H, W})
-                                                       .mode(torch::kBilinear)
-                                                       .align_corners(false));
-        auto depth = DispToDepth(disp, c_.config.min_depth, c_.config.max_depth).depth;
-        auto l = loss::ScaleInvariantLogLoss(depth, batch.depth_gt, c_.config.silog_lambda);
-        stats.extra["silog_" + std::to_string(s)] = l.item<double>();
-        total = total + l;
-      }
-      total = total / static_cast<double>(scales);
+      torch::Tensor total = torch::zeros({}, batch.frames.options());
+      if (!depth_frozen) total = total + DepthLoss(batch, &stats);
+      if (pose_) total = total + c_.config.pose_weight * PoseLoss(batch, &stats);
       stats.loss = total.item<double>();
       stats.forward_s = SecondsSince(t0);
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
@@ -61,8 +66,11 @@ class SupervisedMode : public TrainingMode {
       total.backward();
       stats.backward_s = SecondsSince(t1);
       const auto t2 = std::chrono::steady_clock::now();
+      if (depth_frozen) DropGradients(*c_.depth);
       adam_.step();
+      ++steps_;
       stats.optimizer_s = SecondsSince(t2);
+      if (c_.config.freeze_depth_steps > 0) stats.extra["depth_frozen"] = depth_frozen ? 1.0 : 0.0;
     } catch (const c10::Error& e) {
       return InternalError(std::string("training step failed: ") + e.what_without_backtrace());
     }
@@ -70,13 +78,66 @@ class SupervisedMode : public TrainingMode {
   }
 
   void SetLearningRate(double lr) override { train::SetLearningRate(&adam_, lr); }
-  void CollectState(NamedTensors* out) const override { CollectAdamState(adam_, "adam", out); }
-  Status LoadState(const NamedTensors& in) override { return LoadAdamState(&adam_, "adam", in); }
+  void CollectState(NamedTensors* out) const override {
+    CollectAdamState(adam_, "adam", out);
+    out->emplace_back("supervised.step", torch::tensor(steps_, torch::kLong));
+  }
+  Status LoadState(const NamedTensors& in) override {
+    RETURN_IF_ERROR(LoadAdamState(&adam_, "adam", in));
+    steps_ = 0;  // absent in checkpoints written before the counter existed
+    for (const auto& [n, t] : in) {
+      if (n == "supervised.step") steps_ = t.item<int64_t>();
+    }
+    return Status::Ok();
+  }
 
  private:
+  // Mean over decoder scales of the scale-invariant log loss at full resolution.
+  torch::Tensor DepthLoss(const Batch& batch, StepStats* stats) {
+    const auto disparities = c_.depth->forward(batch.frames_aug.select(1, 0).contiguous(format_));
+    const int64_t H = batch.depth_gt.size(2), W = batch.depth_gt.size(3);
+    torch::Tensor total = torch::zeros({}, batch.depth_gt.options());
+    const int scales = std::min<int>(c_.config.num_scales, static_cast<int>(disparities.size()));
+    for (int s = 0; s < scales; ++s) {
+      auto disp = F::interpolate(disparities[s], F::InterpolateFuncOptions()
+                                                     .size(std::vector<int64_t>{H, W})
+                                                     .mode(torch::kBilinear)
+                                                     .align_corners(false));
+      auto depth = DispToDepth(disp, c_.config.min_depth, c_.config.max_depth).depth;
+      auto l = loss::ScaleInvariantLogLoss(depth, batch.depth_gt, c_.config.silog_lambda);
+      stats->extra["silog_" + std::to_string(s)] = l.item<double>();
+      total = total + l;
+    }
+    return total / static_cast<double>(scales);
+  }
+
+  // Mean over the temporal sources of the exact-pose loss (the stereo source has no pose).
+  torch::Tensor PoseLoss(const Batch& batch, StepStats* stats) {
+    auto target_in = batch.frames_aug.select(1, 0).contiguous(format_);
+    torch::Tensor total = torch::zeros({}, batch.frames.options());
+    double translation = 0, rotation = 0;
+    int sources = 0;
+    for (size_t i = 1; i < c_.frame_ids.size(); ++i) {
+      if (c_.frame_ids[i] == kStereoFrameId) continue;
+      auto source_in = batch.frames_aug.select(1, static_cast<int64_t>(i)).contiguous(format_);
+      auto T = PoseTransform(pose_, target_in, source_in, c_.frame_ids[i]);
+      auto terms = loss::PoseSupervisionLoss(T, batch.source_T.select(1, static_cast<int64_t>(i - 1)));
+      total = total + terms.total;
+      translation += terms.translation.item<double>();
+      rotation += terms.rotation.item<double>();
+      ++sources;
+    }
+    if (sources == 0) return total;
+    stats->extra["pose_translation_m"] = translation / sources;
+    stats->extra["pose_rotation"] = rotation / sources;
+    return total / static_cast<double>(sources);
+  }
+
   ModeContext c_;
   torch::MemoryFormat format_;
+  PoseNet pose_;  // the context's pose network when loss.pose_weight > 0, else empty
   torch::optim::Adam adam_;
+  int64_t steps_ = 0;  // steps taken by this mode (train.freeze_depth_steps)
 };
 
 }  // namespace

@@ -181,11 +181,25 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   const Architecture arch = ArchitectureOf(config);
   RETURN_IF_ERROR(arch.Validate());
   t->depth_ = DepthNet(arch);
-  if (TrainsPoseNetwork(config, t->frame_ids_)) t->pose_ = PoseNet(config.num_layers);
+  if (TrainsPoseNetwork(config, t->frame_ids_)) t->pose_ = PoseNet(config.num_layers, config.pose_translation_gain);
   if (!config.init_checkpoint.empty()) {
     ASSIGN_OR_RETURN(auto bundle, LoadModel(config.init_checkpoint, torch::kCPU));
     RETURN_IF_ERROR(LoadState(*t->depth_, CollectState(*bundle.depth, "depth."), "depth."));
     const bool pose_loaded = bundle.pose && t->pose_;
+    if (pose_loaded) {
+      // The gain is not in the weights: a pose network trained with another one predicts
+      // translations that many times too large or small.
+      double gain = 1.0;
+      const auto& hp = bundle.metadata.hyperparameters;
+      if (hp.contains("config") && hp["config"].contains("model.pose_translation_gain")) {
+        gain = hp["config"]["model.pose_translation_gain"].get<double>();
+      }
+      if (gain != config.pose_translation_gain) {
+        return InvalidArgumentError(fmt::format(
+            "model.pose_translation_gain is {:g}, but {}'s pose network was trained with {:g}: set the same gain",
+            config.pose_translation_gain, config.init_checkpoint, gain));
+      }
+    }
     if (pose_loaded) RETURN_IF_ERROR(LoadState(*t->pose_, CollectState(*bundle.pose, "pose."), "pose."));
     spdlog::info("initialised from {} ({}{})", config.init_checkpoint, bundle.metadata.training_mode,
                  !t->pose_ ? "" : pose_loaded ? ", with its pose network" : ", pose network fresh");
@@ -221,6 +235,7 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   dopt.augment_options.noise_prob = config.noise_prob;
   dopt.augment_options.noise_std_max = config.noise_std_max;
   dopt.load_depth_gt = config.mode == "supervised";
+  dopt.load_poses = config.mode == "supervised" && t->pose_;
   dopt.frame_cache_bytes = static_cast<size_t>(config.frame_cache_mb) << 20;
   if (config.mode == "da") {
     ASSIGN_OR_RETURN(dopt.corruption, InputCorruptionOf(config));

@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <torch/torch.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "core/io/file.h"
@@ -70,6 +71,38 @@ TEST(VideoFolderSamplesTest, SortedFramesAndPixelIntrinsics) {
   ASSERT_TRUE(WriteFileAtomic(dir / "bad.txt", "48 64 48\n").ok());
   auto bad = VideoFolderSamples(dir.path(), dir / "bad.txt", DefaultFrameIds());
   EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
+}
+
+// Several drives side by side (one scat-video-frames output each): every subfolder's frames,
+// its own intrinsics, and no sample whose neighbours come from two drives.
+TEST(VideoFolderSamplesTest, SubfoldersAreSeparateDrivesWithTheirOwnIntrinsics) {
+  testing::TempDir dir;
+  for (const char* drive : {"a", "b"}) {
+    std::filesystem::create_directories(dir / drive);
+    for (int i = 0; i < 4; ++i) {
+      cv::Mat img(64, 96, CV_8UC3, cv::Scalar(i * 40, 10, 200));
+      cv::imwrite(dir / (std::string(drive) + "/" + std::to_string(i) + ".png"), img);
+    }
+  }
+  ASSERT_TRUE(WriteFileAtomic(dir / "a/intrinsics.txt", "48 64 48 32 96 64\n").ok());
+  ASSERT_TRUE(WriteFileAtomic(dir / "fallback.txt", "24 32 48 32 96 64\n").ok());  // b has none
+  auto list = VideoFolderSamples(dir.path(), dir / "fallback.txt", DefaultFrameIds());
+  ASSERT_TRUE(list.ok()) << list.status();
+  ASSERT_EQ(list->samples.size(), 4u);  // frames 1 and 2 of each drive
+  EXPECT_EQ(list->skipped_missing_neighbours, 4);
+  EXPECT_EQ(list->samples[0].label, "a/1.png");
+  EXPECT_EQ(list->samples[2].label, "b/1.png");
+  for (size_t i = 0; i < 4; ++i) {
+    const std::string drive = i < 2 ? "/a/" : "/b/";
+    for (const auto& f : list->samples[i].frames) EXPECT_NE(f.find(drive), std::string::npos) << f;
+  }
+  EXPECT_NEAR(list->samples[1].intrinsics.fx, 0.5, 1e-12);
+  EXPECT_NEAR(list->samples[3].intrinsics.fx, 0.25, 1e-12);
+  testing::TempDir empty;
+  std::filesystem::create_directories(empty / "sub");
+  auto none = VideoFolderSamples(empty.path(), empty / "intrinsics.txt", DefaultFrameIds());
+  EXPECT_EQ(none.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(none.status().message().find("subfolders"), std::string::npos) << none.status();
 }
 
 TEST(AugmentTest, DrawsDependOnlyOnSeedEpochAndIndex) {

@@ -127,7 +127,14 @@ TEST(TrainConfigTest, PoseNetworkOnlyWithATemporalSource) {
   EXPECT_FALSE(TrainsPoseNetwork(c, {0, kStereoFrameId}));
   c.mode = "supervised";
   EXPECT_FALSE(TrainsPoseNetwork(c, {0, -1, 1}));
+  c.pose_weight = 1;  // supervised pose pre-training
+  EXPECT_TRUE(TrainsPoseNetwork(c, {0, -1, 1}));
+  EXPECT_FALSE(TrainsPoseNetwork(c, {0, kStereoFrameId}));
   c.mode = "baseline";
+  auto not_supervised = ValidateConfig(c);
+  EXPECT_EQ(not_supervised.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(not_supervised.message().find("loss.pose_weight is for mode supervised"), std::string::npos) << not_supervised;
+  c.pose_weight = 0;
   c.frame_ids = "0,s";
   c.freeze_depth_steps = 10;
   auto s = ValidateConfig(c);
