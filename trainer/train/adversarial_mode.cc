@@ -22,6 +22,11 @@
 //   7. buffer on: the current generator is pushed every scat.buffer_push_every_steps steps,
 //      or at each epoch end when that is 0 (the paper).
 //
+// Probe (scat.random_probe_every_steps = N > 0): every N-th step, between 3 and 5, the
+// adversarial loss is measured once more with δ = white Gaussian noise projected to the same
+// ε (no gradient; batch-norm statistics restored afterwards), so the log shows whether the
+// generator finds harder noise than chance: loss_random and adv_over_random = L_adv / L_random.
+//
 // Checkpoint state ("train." prefix added by the trainer): adam.*, generator_adam.*,
 // scat.generator.*, scat.history.*, scat.step, scat.cos_hist.
 #include <spdlog/spdlog.h>
@@ -141,6 +146,13 @@ class AdversarialMode : public TrainingMode {
       perturbed = torch::Tensor();
       adv::GradientList g_adv = Gradients(theta_);
       stats.backward_s += SecondsSince(t3);
+      if (c_.config.random_probe_every_steps > 0 && step_ % c_.config.random_probe_every_steps == 0) {
+        const auto tp = std::chrono::steady_clock::now();
+        const double loss_random = RandomNoiseLoss(batch, stereo_warmup);
+        stats.extra["loss_random"] = loss_random;
+        stats.extra["adv_over_random"] = loss_adv / loss_random;
+        stats.extra["probe_s"] = SecondsSince(tp);
+      }
 
       auto t4 = std::chrono::steady_clock::now();
       adv::SurgeryResult surgery;
@@ -259,6 +271,29 @@ class AdversarialMode : public TrainingMode {
     const double since = static_cast<double>(step_ - warmup + 1);
     if (parts_.ramp) w *= std::clamp(since / static_cast<double>(c_.config.ramp_steps), 0.0, 1.0);
     return w;
+  }
+
+  // The adversarial branch's loss with white noise of norm ε in place of the generator's δ
+  // (every network-seen frame its own draw), at the present weights, without a gradient; the
+  // networks' buffers (batch-norm running statistics) are put back as they were.
+  double RandomNoiseLoss(const Batch& batch, bool stereo_warmup) {
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> buffers, saved;
+    for (auto& b : c_.depth->buffers()) buffers.push_back(b);
+    if (c_.pose) {
+      for (auto& b : c_.pose->buffers()) buffers.push_back(b);
+    }
+    for (auto& b : buffers) saved.push_back(b.clone());
+    auto inputs = batch.frames_aug.clone();
+    for (size_t i = 0; i < c_.frame_ids.size(); ++i) {
+      if (c_.frame_ids[i] == kStereoFrameId) continue;
+      auto x = inputs.select(1, static_cast<int64_t>(i));
+      x.copy_(adv::ProjectPerturbation(x, torch::randn_like(x), epsilon_).images);
+    }
+    auto out = SelfSupervisedForward(c_.depth, c_.pose, inputs, batch, c_.frame_ids, loss_options_, format_, stereo_warmup);
+    const double loss = out.loss.total.item<double>();
+    for (size_t i = 0; i < buffers.size(); ++i) buffers[i].copy_(saved[i]);
+    return loss;
   }
 
   // The perturbed network inputs (B, F, 3, H, W); see step 2 above. *from_current: samples

@@ -115,6 +115,7 @@ const std::vector<Binding>& Bindings() {
       Bind("scat.generator", &TrainConfig::generator, "noise (g(z), the paper) | image (g(z, x), image-conditioned)"),
       Bind("scat.generator_channels", &TrainConfig::generator_channels, "hidden width of the generator's 1x1 convolutions"),
       Bind("scat.generator_lr", &TrainConfig::generator_lr, "Adam learning rate of the generator (gradient ascent)"),
+      Bind("scat.random_probe_every_steps", &TrainConfig::random_probe_every_steps, "every N steps, also the adversarial loss under white noise of norm epsilon (log: loss_random, adv_over_random); 0 = off"),
       Bind("output.dir", &TrainConfig::output_dir, "run folder: last.ckpt, best.ckpt, log.jsonl, loss.png, config.yaml"),
       Bind("output.checkpoint_every_steps", &TrainConfig::checkpoint_every_steps, "also write last.ckpt every this many steps; 0 = at epoch ends only"),
       Bind("output.checkpoint_min_interval_s", &TrainConfig::checkpoint_min_interval_s, "skip an epoch-end last.ckpt written less than this many seconds after the previous one (small data sets end an epoch every few steps); 0 = at every epoch end"),
@@ -313,6 +314,7 @@ Status ValidateConfig(const TrainConfig& c) {
     return bad("scat.ramp_steps and scat.buffer_size must be >= 1, scat.buffer_samples and scat.buffer_push_every_steps >= 0");
   }
   if (!(c.history_fraction >= 0 && c.history_fraction < 1)) return bad("scat.history_fraction must be in [0, 1)");
+  if (c.random_probe_every_steps < 0) return bad("scat.random_probe_every_steps must be >= 0");
   if (!(c.adversarial_weight >= 0) || !(c.generator_lr > 0) || c.generator_channels < 1) {
     return bad("scat.adversarial_weight must be >= 0, scat.generator_lr > 0, scat.generator_channels >= 1");
   }

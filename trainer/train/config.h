@@ -106,6 +106,7 @@ struct TrainConfig {
   std::string generator = "noise";      // noise | image (image-conditioned)
   int generator_channels = 20;
   double generator_lr = 1e-4;
+  int64_t random_probe_every_steps = 0;  // 0 = off; else L_adv against white noise of norm ε every N steps
 
   // output.*
   std::string output_dir = "runs/train";

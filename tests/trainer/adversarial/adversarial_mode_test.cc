@@ -148,6 +148,37 @@ TEST_F(AdversarialModeTest, GeneratorAscendsTheAdversarialLossWithTheNetworksFro
   for (size_t i = 1; i < losses.size(); ++i) EXPECT_GT(losses[i], losses[i - 1]) << "step " << i;
 }
 
+// scat.random_probe_every_steps: the probe's steps log the adversarial loss under white noise
+// of norm ε beside the generator's, and leave the networks exactly as a step without the probe
+// does (no gradient from it, batch-norm statistics put back).
+TEST_F(AdversarialModeTest, RandomNoiseProbeLogsTheRatioAndChangesNothing) {
+  TrainConfig c = Config("scat");
+  std::map<std::string, torch::Tensor> depth_after[2];
+  for (int probe : {0, 1}) {
+    c.random_probe_every_steps = probe;
+    Nets nets = MakeNets(c);
+    auto mode = MakeMode(c, nets);
+    ASSERT_NE(mode, nullptr);
+    torch::manual_seed(21);
+    auto stats = mode->Step(MakeBatch(0));
+    ASSERT_TRUE(stats.ok()) << stats.status();
+    if (probe) {
+      ASSERT_TRUE(stats->extra.count("loss_random"));
+      const double random = stats->extra["loss_random"];
+      EXPECT_GT(random, 0);
+      EXPECT_NEAR(stats->extra["adv_over_random"], stats->extra["loss_adv"] / random, 1e-12);
+      // A fresh generator's δ is nearly white noise of the same norm: the two losses agree
+      // to a few per cent.
+      EXPECT_NEAR(stats->extra["adv_over_random"], 1.0, 0.05);
+    } else {
+      EXPECT_FALSE(stats->extra.count("loss_random"));
+    }
+    for (const auto& [n, t] : Snapshot(*nets.depth)) depth_after[probe][n] = t;
+  }
+  ASSERT_EQ(depth_after[0].size(), depth_after[1].size());
+  for (const auto& [n, t] : depth_after[0]) EXPECT_TRUE(torch::equal(t, depth_after[1][n])) << n;
+}
+
 // train.freeze_depth_steps in scat: those steps run the clean branch only and move only the
 // pose network; the ramp starts after them.
 TEST_F(AdversarialModeTest, PoseWarmUpStepsMoveOnlyThePoseNetworkAndDelayTheRamp) {
