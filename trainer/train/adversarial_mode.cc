@@ -22,7 +22,8 @@
 //   7. buffer on: the current generator is pushed every scat.buffer_push_every_steps steps,
 //      or at each epoch end when that is 0 (the paper).
 //
-// Probe (scat.random_probe_every_steps = N > 0): every N-th step, between 3 and 5, the
+// Probe (scat.random_probe_every_steps = N > 0): on steps N, 2N, ... (the ones a log line
+// with output.log_every_steps = N shows), between 3 and 5, the
 // adversarial loss is measured once more with δ = white Gaussian noise projected to the same
 // ε (no gradient; batch-norm statistics restored afterwards), so the log shows whether the
 // generator finds harder noise than chance: loss_random and adv_over_random = L_adv / L_random.
@@ -146,7 +147,7 @@ class AdversarialMode : public TrainingMode {
       perturbed = torch::Tensor();
       adv::GradientList g_adv = Gradients(theta_);
       stats.backward_s += SecondsSince(t3);
-      if (c_.config.random_probe_every_steps > 0 && step_ % c_.config.random_probe_every_steps == 0) {
+      if (c_.config.random_probe_every_steps > 0 && (step_ + 1) % c_.config.random_probe_every_steps == 0) {
         const auto tp = std::chrono::steady_clock::now();
         const double loss_random = RandomNoiseLoss(batch, stereo_warmup);
         stats.extra["loss_random"] = loss_random;
