@@ -27,3 +27,16 @@ if(SCAT_PYTHON3)
            ${PROJECT_SOURCE_DIR})
   set_tests_properties(deploy_dockerfile PROPERTIES LABELS unit)
 endif()
+# The Kubernetes manifests (deploy/k8s): every overlay rendered with `kubectl kustomize` and
+# checked against the server's sources (check_k8s.py), and, where the npm packages are
+# installed (deploy/k8s/validate-schemas.sh --install), against the Kubernetes schemas. Both
+# exit 77 (skipped) when their tools are missing; neither needs a cluster or the network.
+if(SCAT_PYTHON3)
+  add_test(NAME deploy_k8s COMMAND ${SCAT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_k8s.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(deploy_k8s PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
+find_program(SCAT_BASH bash)
+if(SCAT_BASH)
+  add_test(NAME deploy_k8s_schemas COMMAND ${SCAT_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/k8s/validate-schemas.sh)
+  set_tests_properties(deploy_k8s_schemas PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
