@@ -4,7 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "server/metrics/metrics_reporter.h"
+#include "server/engine/engine_metrics.h"
 
 namespace scat::serve {
 
@@ -20,7 +20,7 @@ double SecondsBetween(BatchJob::Clock::time_point a, BatchJob::Clock::time_point
 
 }  // namespace
 
-StatusOr<std::unique_ptr<Batcher>> Batcher::Create(const BatcherOptions& options, MetricsReporter* metrics) {
+StatusOr<std::unique_ptr<Batcher>> Batcher::Create(const BatcherOptions& options, EngineMetrics* metrics) {
   if (options.max_batch_size < 1) return InvalidArgumentError("max_batch_size must be at least 1");
   if (options.max_queue_size < 1) return InvalidArgumentError("max_queue_size must be at least 1");
   if (options.max_background_queue_size < 1)
@@ -30,7 +30,7 @@ StatusOr<std::unique_ptr<Batcher>> Batcher::Create(const BatcherOptions& options
   return std::unique_ptr<Batcher>(new Batcher(options, metrics));
 }
 
-Batcher::Batcher(BatcherOptions options, MetricsReporter* metrics) : options_(options), metrics_(metrics) {
+Batcher::Batcher(BatcherOptions options, EngineMetrics* metrics) : options_(options), metrics_(metrics) {
   for (int i = 0; i < options_.inference_threads; ++i) threads_.emplace_back([this] { Loop(); });
 }
 

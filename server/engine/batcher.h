@@ -44,7 +44,7 @@
 
 namespace scat::serve {
 
-class MetricsReporter;
+class EngineMetrics;
 
 struct BatcherOptions {
   // Most frames per forward pass. Default: 8.
@@ -92,7 +92,7 @@ class Batcher {
  public:
   // INVALID_ARGUMENT for non-positive sizes or thread counts. `metrics` may be null; it must
   // outlive the batcher.
-  static StatusOr<std::unique_ptr<Batcher>> Create(const BatcherOptions& options, MetricsReporter* metrics);
+  static StatusOr<std::unique_ptr<Batcher>> Create(const BatcherOptions& options, EngineMetrics* metrics);
   ~Batcher();  // Stop()s
 
   // Queues a job. RESOURCE_EXHAUSTED when its queue is full, UNAVAILABLE after Stop(),
@@ -106,7 +106,7 @@ class Batcher {
   const BatcherOptions& options() const { return options_; }
 
  private:
-  Batcher(BatcherOptions options, MetricsReporter* metrics);
+  Batcher(BatcherOptions options, EngineMetrics* metrics);
   void Loop();
   // Whether a probe job may start now (REQUIRES: mu_ held); else when to look again.
   bool ProbeMayRun(BatchJob::Clock::time_point* retry_at) const;
@@ -118,7 +118,7 @@ class Batcher {
   void PublishDepths();  // REQUIRES: mu_ held
 
   const BatcherOptions options_;
-  MetricsReporter* const metrics_;
+  EngineMetrics* const metrics_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<BatchJob>> live_, background_, probe_;  // guarded by mu_

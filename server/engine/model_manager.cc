@@ -7,7 +7,7 @@
 #include <chrono>
 #include <filesystem>
 
-#include "server/metrics/metrics_reporter.h"
+#include "server/engine/engine_metrics.h"
 
 namespace scat::serve {
 namespace fs = std::filesystem;
@@ -35,7 +35,7 @@ Status WarmUp(const DepthEstimator& est, int runs) {
 
 }  // namespace
 
-ModelManager::ModelManager(ModelManagerOptions options, EstimatorLoader loader, MetricsReporter* metrics)
+ModelManager::ModelManager(ModelManagerOptions options, EstimatorLoader loader, EngineMetrics* metrics)
     : options_(std::move(options)), loader_(std::move(loader)), metrics_(metrics) {
   if (!loader_) {
     DepthEstimatorOptions eo = options_.estimator;

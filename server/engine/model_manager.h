@@ -21,7 +21,7 @@
 
 namespace scat::serve {
 
-class MetricsReporter;
+class EngineMetrics;
 
 // Reads a checkpoint into an estimator. The default uses DepthEstimator::Create; tests
 // substitute one that wraps a fake DepthModel.
@@ -50,7 +50,7 @@ class ModelManager {
  public:
   // `loader` empty: DepthEstimator::Create(path, options.estimator). `metrics` may be null
   // and must outlive the manager. No model is loaded yet.
-  ModelManager(ModelManagerOptions options, EstimatorLoader loader, MetricsReporter* metrics);
+  ModelManager(ModelManagerOptions options, EstimatorLoader loader, EngineMetrics* metrics);
 
   // Loads, validates, warms up and swaps in `path` (any path: the server's own --model).
   // Errors of the loader (NOT_FOUND, DATA_LOSS, FAILED_PRECONDITION, ...) or
@@ -70,7 +70,7 @@ class ModelManager {
  private:
   ModelManagerOptions options_;
   EstimatorLoader loader_;
-  MetricsReporter* const metrics_;
+  EngineMetrics* const metrics_;
   std::mutex load_mu_;  // serialises Load/Reload
   mutable std::mutex mu_;
   std::shared_ptr<const LoadedModel> current_;  // guarded by mu_

@@ -20,30 +20,27 @@
 #include <string>
 
 #include "core/util/status.h"
-#include "server/engine/loaded_model.h"
+#include "server/engine/engine_metrics.h"
 #include "server/stress/stress_test.h"
 
 namespace scat::serve {
 
-class MetricsReporter {
+class MetricsReporter : public EngineMetrics {
  public:
   MetricsReporter();
 
   // One finished RPC: scat_requests_total{method,code} and, for every code,
   // scat_request_duration_seconds{method}. `code` is the gRPC name ("OK", "UNAUTHENTICATED").
   void RequestDone(const std::string& method, const std::string& code, double seconds);
-  // One frame's wait from enqueue to the start of its batch.
-  void QueueWait(double seconds);
-  // One forward pass over `batch_size` frames.
-  void BatchRan(int batch_size, double seconds);
-  // Frames waiting in the batcher, by priority ("live" or "background").
-  void SetQueueDepth(const std::string& priority, int depth);
+  // EngineMetrics: scat_queue_wait_seconds, scat_inference_seconds and scat_batch_size,
+  // scat_queue_depth{priority}, scat_model_info / scat_model_load_seconds, scat_reloads_total.
+  void QueueWait(double seconds) override;
+  void BatchRan(int batch_size, double seconds) override;
+  void SetQueueDepth(const std::string& priority, int depth) override;
   // RPCs being handled now.
   void InflightAdd(int delta);
-  // A model started serving (initial load or reload).
-  void ModelServing(const ModelIdentity& id, double load_seconds);
-  // A reload attempt: result "ok" or "refused".
-  void ReloadDone(bool ok);
+  void ModelServing(const ModelIdentity& id, double load_seconds) override;
+  void ReloadDone(bool ok) override;
   // A finished StressTest, by status code.
   void StressTestDone(const std::string& code);
   // 1 when ready (loaded, warmed up, not draining).

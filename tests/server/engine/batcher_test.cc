@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "server/metrics/metrics_reporter.h"
+#include "tests/server/engine/recording_metrics.h"
 #include "tests/server/server_test_util.h"
 
 namespace scat::serve {
@@ -24,6 +25,11 @@ struct Fixture {
   explicit Fixture(BatcherOptions o = {}) {
     model->Hold();
     batcher = Batcher::Create(o, &metrics).value();
+  }
+  // Engine tests see what the batcher reports through the interface it owns (a recording fake).
+  explicit Fixture(BatcherOptions o, EngineMetrics* reporter) {
+    model->Hold();
+    batcher = Batcher::Create(o, reporter).value();
   }
   ~Fixture() {
     model->Release();
@@ -60,6 +66,38 @@ TEST(Batcher, QueuedFramesRunAsOneBatch) {
     EXPECT_FLOAT_EQ(r->disparity[0][10][10].item<float>(), 0.25f);
   }
   EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1, 4, 2}));
+}
+
+// What the batcher reports through EngineMetrics: one BatchRan per forward pass with its
+// size, one QueueWait per frame, and the live queue depth rising to what was queued and back
+// to zero.
+TEST(Batcher, ReportsBatchesWaitsAndDepthsThroughTheEngineInterface) {
+  BatcherOptions o;
+  o.max_batch_size = 4;
+  testing::RecordingMetrics recorded;
+  Fixture f(o, &recorded);
+  auto first = Job(f.loaded);
+  auto first_done = first->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(first).ok());
+  f.model->WaitEntered(1);
+  std::vector<std::shared_ptr<BatchJob>> jobs;
+  std::vector<std::future<StatusOr<BatchOutput>>> done;
+  for (int i = 0; i < 6; ++i) {
+    jobs.push_back(Job(f.loaded));
+    done.push_back(jobs.back()->result.get_future());
+    ASSERT_TRUE(f.batcher->Submit(jobs.back()).ok());
+  }
+  f.model->Release();
+  ASSERT_TRUE(first_done.get().ok());
+  for (auto& d : done) ASSERT_TRUE(d.get().ok());
+  f.batcher->Stop();
+  const auto r = recorded.Get();
+  EXPECT_EQ(r.batch_sizes, (std::vector<int>{1, 4, 2}));
+  ASSERT_EQ(r.queue_waits.size(), 7u);
+  for (double w : r.queue_waits) EXPECT_GE(w, 0.0);
+  EXPECT_EQ(r.max_queue_depth.at("live"), 6);
+  EXPECT_EQ(r.queue_depth.at("live"), 0);
+  EXPECT_EQ(r.queue_depth.at("background"), 0);
 }
 
 TEST(Batcher, FullQueueIsRefusedAtOnceWithResourceExhausted) {
