@@ -162,6 +162,7 @@ Batch Batch::To(const torch::Device& device) const {
   if (depth_gt.defined()) b.depth_gt = depth_gt.to(device, true);
   if (stereo_T.defined()) b.stereo_T = stereo_T.to(device, true);
   if (source_T.defined()) b.source_T = source_T.to(device, true);
+  if (aux) b.aux = std::make_shared<Batch>(aux->To(device));
   for (const auto& t : target_pyramid) b.target_pyramid.push_back(t.to(device, true));
   return b;
 }

@@ -84,6 +84,9 @@ struct Batch {
   torch::Tensor depth_gt;                     // (B, 1, H, W) when the samples have it
   torch::Tensor stereo_T;                     // (B, 4, 4) when the samples have a stereo frame
   torch::Tensor source_T;                     // (B, S, 4, 4) when the samples have exact poses
+  // A batch of the auxiliary self-supervised source (data.aux_root) that the trainer hands the
+  // mode with this one; empty without it.
+  std::shared_ptr<Batch> aux;
   int64_t size() const { return frames.size(0); }
   // A copy on `device` (non-blocking where the backend allows).
   Batch To(const torch::Device& device) const;

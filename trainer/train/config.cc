@@ -45,6 +45,8 @@ const std::vector<Binding>& Bindings() {
            "target and source frame offsets, target first; 's' adds the other camera's frame (stereo, KITTI layout)"),
       Bind("data.stereo_baseline", &TrainConfig::stereo_baseline,
            "frame 's': camera baseline in depth units (Monodepth2's 0.1 for KITTI's 0.54 m: a unit is 5.4 m)"),
+      Bind("data.aux_root", &TrainConfig::aux_root, "mode supervised: a video folder (one drive, or one per subfolder) whose frames add a self-supervised term to every step (real video beside synthetic depth); empty = off"),
+      Bind("data.aux_intrinsics", &TrainConfig::aux_intrinsics, "intrinsics file of data.aux_root (default <aux_root>/intrinsics.txt; subfolders use their own)"),
       Bind("model.num_layers", &TrainConfig::num_layers, "ResNet depth of both encoders: 18 | 34 | 50"),
       Bind("model.kappa", &TrainConfig::kappa, "skip-connection scale kappa of the depth decoder (1 = standard UNet)"),
       Bind("model.kappa_form", &TrainConfig::kappa_form, "constant (kappa on every skip) | per_level (kappa^(level-1))"),
@@ -84,6 +86,7 @@ const std::vector<Binding>& Bindings() {
       Bind("loss.identity_noise", &TrainConfig::identity_noise, "std of the tie-break noise on identity errors; 0 = none"),
       Bind("loss.silog_lambda", &TrainConfig::silog_lambda, "mode supervised: lambda of the scale-invariant log loss (1 = scale ignored)"),
       Bind("loss.pose_weight", &TrainConfig::pose_weight, "mode supervised: weight of the exact-pose loss (TinyCity poses.txt); > 0 trains a pose network, saved in the checkpoints"),
+      Bind("loss.aux_weight", &TrainConfig::aux_weight, "mode supervised with data.aux_root: weight of the auxiliary self-supervised (Monodepth2) loss"),
       Bind("augment.color_jitter_prob", &TrainConfig::color_jitter_prob, "probability of colour jitter (same on all frames)"),
       Bind("augment.brightness", &TrainConfig::brightness, "brightness factor range 1 +- x"),
       Bind("augment.contrast", &TrainConfig::contrast, "contrast factor range 1 +- x"),
@@ -302,6 +305,8 @@ Status ValidateConfig(const TrainConfig& c) {
   if (!(c.pose_weight >= 0)) return bad("loss.pose_weight must be >= 0");
   if (!(c.pose_translation_gain > 0)) return bad("model.pose_translation_gain must be > 0");
   if (c.pose_weight > 0 && c.mode != "supervised") return bad("loss.pose_weight is for mode supervised (exact poses)");
+  if (!c.aux_root.empty() && c.mode != "supervised") return bad("data.aux_root is for mode supervised");
+  if (!(c.aux_weight >= 0)) return bad("loss.aux_weight must be >= 0");
   if (!(c.da_probability >= 0 && c.da_probability <= 1)) return bad("da.probability must be in [0, 1]");
   for (double p : {c.grayscale_prob, c.channel_shuffle_prob, c.blur_prob, c.noise_prob})
     if (!(p >= 0 && p <= 1)) return bad("augment.grayscale_prob, channel_shuffle_prob, blur_prob and noise_prob must be in [0, 1]");
@@ -361,7 +366,8 @@ std::string ScheduleWarning(const TrainConfig& config, int64_t batches_per_epoch
 }
 
 bool TrainsPoseNetwork(const TrainConfig& config, const std::vector<int>& frame_ids) {
-  return (config.mode != "supervised" || config.pose_weight > 0) && HasTemporalSource(frame_ids);
+  return (config.mode != "supervised" || config.pose_weight > 0 || !config.aux_root.empty()) &&
+         HasTemporalSource(frame_ids);
 }
 
 nlohmann::json ConfigToJson(const TrainConfig& config) {

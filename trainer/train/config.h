@@ -31,6 +31,8 @@ struct TrainConfig {
   std::string video_intrinsics;     // video source: intrinsics file (default <root>/intrinsics.txt)
   std::string frame_ids = "0,-1,1";  // integers, and "s" for the stereo frame
   double stereo_baseline = 0.1;       // kDefaultStereoBaseline
+  std::string aux_root;             // mode supervised: a video folder adding a self-supervised term
+  std::string aux_intrinsics;       // its intrinsics file (default <aux_root>/intrinsics.txt)
 
   // model.*
   int num_layers = 18;
@@ -69,6 +71,7 @@ struct TrainConfig {
   double identity_noise = 1e-5;
   double silog_lambda = 0.85;  // mode supervised: variance weight of the scale-invariant log loss
   double pose_weight = 0;      // mode supervised: weight of the exact-pose loss; > 0 trains a pose network
+  double aux_weight = 1.0;     // mode supervised with data.aux_root: weight of its self-supervised loss
 
   // augment.*
   double color_jitter_prob = 0.5;
@@ -167,7 +170,8 @@ StatusOr<std::vector<int>> ParseFrameIds(const std::string& text);
 std::string ScheduleWarning(const TrainConfig& config, int64_t batches_per_epoch, int64_t total_steps);
 
 // Whether the run has a pose network: a self-supervised mode with a temporal source in
-// `frame_ids`, or mode supervised with loss.pose_weight > 0 and a temporal source. Plain
+// `frame_ids`, or mode supervised with loss.pose_weight > 0 or data.aux_root and a temporal
+// source. Plain
 // mode supervised and stereo-only runs ("0,s") build none, and their checkpoints hold none
 // (metadata has_pose false).
 bool TrainsPoseNetwork(const TrainConfig& config, const std::vector<int>& frame_ids);

@@ -11,6 +11,12 @@
 // (train.freeze_depth_steps) its forward pass and loss are skipped: the step trains the pose
 // network alone.
 //
+// With data.aux_root the trainer hands every batch an auxiliary batch of real video
+// (Batch::aux), and the step adds loss.aux_weight times its Monodepth2 loss
+// (SelfSupervisedForward with the pose network): synthetic depth and real photometric
+// consistency in one objective, so the real images shape the features while the exact depth
+// keeps objects and scale where a self-supervised stage alone lets them go.
+//
 // It exists to give the default model a depth prior, and its pose network a motion prior,
 // fast on synthetic data before self-supervised training on real video.
 #include <torch/torch.h>
@@ -32,7 +38,8 @@ class SupervisedMode : public TrainingMode {
   explicit SupervisedMode(ModeContext c)
       : c_(std::move(c)),
         format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
-        pose_(c_.config.pose_weight > 0 ? c_.pose : PoseNet(nullptr)),
+        pose_(c_.config.pose_weight > 0 || !c_.config.aux_root.empty() ? c_.pose : PoseNet(nullptr)),
+        aux_options_(LossOptionsOf(c_.config)),
         adam_(NetworkParameters(c_.depth, pose_), torch::optim::AdamOptions(c_.config.learning_rate)) {
     if (c_.config.channels_last) {
       ToChannelsLast(*c_.depth);
@@ -47,7 +54,7 @@ class SupervisedMode : public TrainingMode {
     if (!depth_frozen && !batch.depth_gt.defined()) {
       return FailedPreconditionError("supervised mode needs depth ground truth in the batch");
     }
-    if (pose_ && !batch.source_T.defined()) {
+    if (c_.config.pose_weight > 0 && !batch.source_T.defined()) {
       return FailedPreconditionError("loss.pose_weight needs exact poses in the batch (poses.txt in each drive folder)");
     }
     StepStats stats;
@@ -57,7 +64,13 @@ class SupervisedMode : public TrainingMode {
       const auto t0 = std::chrono::steady_clock::now();
       torch::Tensor total = torch::zeros({}, batch.frames.options());
       if (!depth_frozen) total = total + DepthLoss(batch, &stats);
-      if (pose_) total = total + c_.config.pose_weight * PoseLoss(batch, &stats);
+      if (c_.config.pose_weight > 0) total = total + c_.config.pose_weight * PoseLoss(batch, &stats);
+      if (batch.aux && pose_) {
+        auto aux = SelfSupervisedForward(c_.depth, pose_, batch.aux->frames_aug, *batch.aux, c_.frame_ids, aux_options_, format_);
+        stats.extra["aux_loss"] = aux.loss.total.item<double>();
+        if (!aux.loss.scales.empty()) stats.extra["aux_identity_fraction_0"] = aux.loss.scales[0].identity_fraction;
+        total = total + c_.config.aux_weight * aux.loss.total;
+      }
       stats.loss = total.item<double>();
       stats.forward_s = SecondsSince(t0);
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
@@ -135,7 +148,8 @@ class SupervisedMode : public TrainingMode {
 
   ModeContext c_;
   torch::MemoryFormat format_;
-  PoseNet pose_;  // the context's pose network when loss.pose_weight > 0, else empty
+  PoseNet pose_;  // the context's pose network with loss.pose_weight > 0 or data.aux_root, else empty
+  loss::MonodepthLossOptions aux_options_;
   torch::optim::Adam adam_;
   int64_t steps_ = 0;  // steps taken by this mode (train.freeze_depth_steps)
 };

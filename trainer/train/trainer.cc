@@ -243,6 +243,27 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
                  config.da_probability);
   }
   t->train_ = std::make_shared<MonoDataset>(std::move(samples), dopt);
+  if (!config.aux_root.empty()) {
+    const std::string intr = config.aux_intrinsics.empty() ? config.aux_root + "/intrinsics.txt" : config.aux_intrinsics;
+    ASSIGN_OR_RETURN(auto aux_samples, VideoFolderSamples(config.aux_root, intr, t->frame_ids_));
+    if (static_cast<int>(aux_samples.samples.size()) < config.batch_size) {
+      return InvalidArgumentError("data.aux_root " + config.aux_root + " has " + std::to_string(aux_samples.samples.size()) +
+                                  " samples, fewer than one batch of " + std::to_string(config.batch_size));
+    }
+    spdlog::info("auxiliary video {}: {} samples, self-supervised term weight {}", config.aux_root,
+                 aux_samples.samples.size(), config.aux_weight);
+    DatasetOptions aopt = dopt;
+    aopt.load_depth_gt = false;
+    aopt.load_poses = false;
+    aopt.seed = dopt.seed + 1;
+    t->aux_ = std::make_shared<MonoDataset>(std::move(aux_samples), aopt);
+    LoaderOptions alopt;
+    alopt.batch_size = config.batch_size;
+    alopt.num_workers = config.num_workers;
+    alopt.prefetch_batches = config.prefetch_batches;
+    alopt.seed = static_cast<uint64_t>(config.seed) + 1;
+    t->aux_loader_ = std::make_unique<DataLoader>(t->aux_, alopt);
+  }
   LoaderOptions lopt;
   lopt.batch_size = config.batch_size;
   lopt.num_workers = config.num_workers;
@@ -252,6 +273,21 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   const std::string schedule = ScheduleWarning(config, t->loader_->batches_per_epoch(), t->total_steps());
   if (!schedule.empty()) spdlog::warn("{}", schedule);
   return t;
+}
+
+StatusOr<Batch> Trainer::NextAuxBatch() {
+  const int64_t n = aux_loader_->batches_per_epoch();
+  if (aux_position_ != global_step_) aux_loader_->StartEpoch(global_step_ / n, global_step_ % n);
+  auto next = aux_loader_->Next();
+  if (!next) {  // the epoch ended exactly here: the next one starts
+    aux_loader_->StartEpoch(global_step_ / n, 0);
+    next = aux_loader_->Next();
+    if (!next) return InternalError("the auxiliary loader gave no batch at step " + std::to_string(global_step_));
+  }
+  if (!next->ok()) return next->status();
+  aux_position_ = global_step_ + 1;
+  if ((global_step_ + 1) % n == 0) aux_position_ = -1;  // restart at the next epoch's first batch
+  return std::move(next->value());
 }
 
 CheckpointMetadata Trainer::Metadata() const {
@@ -410,6 +446,10 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
       if (!next) break;
       if (!next->ok()) return next->status();
       Batch batch = device_.is_cpu() ? std::move(next->value()) : next->value().To(device_);
+      if (aux_loader_) {
+        ASSIGN_OR_RETURN(Batch aux, NextAuxBatch());
+        batch.aux = std::make_shared<Batch>(device_.is_cpu() ? std::move(aux) : aux.To(device_));
+      }
       ASSIGN_OR_RETURN(auto stats, mode_->Step(batch));
       ++batch_;
       ++global_step_;

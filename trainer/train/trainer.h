@@ -87,6 +87,12 @@ class Trainer {
   std::unique_ptr<TrainingMode> mode_;
   std::shared_ptr<const MonoDataset> train_;
   std::unique_ptr<DataLoader> loader_;
+  // data.aux_root: the auxiliary video and its loader. The batch for global step s is batch
+  // s mod n of epoch s div n (n batches per epoch), so a resumed run sees the same ones.
+  std::shared_ptr<const MonoDataset> aux_;
+  std::unique_ptr<DataLoader> aux_loader_;
+  int64_t aux_position_ = -1;  // the global step whose aux batch aux_loader_ hands out next
+  StatusOr<Batch> NextAuxBatch();
   std::string val_root_;
   std::vector<kitti::SplitEntry> val_entries_;
   eval::GtSource val_gt_ = eval::GtSource::kAnnotated;
