@@ -41,10 +41,9 @@ struct Fixture {
   std::unique_ptr<Batcher> batcher;
 };
 
-TEST(Batcher, QueuedFramesRunAsOneBatch) {
-  BatcherOptions o;
-  o.max_batch_size = 4;
-  Fixture f(o);
+// One frame keeps the single inference thread busy while six more queue; then all run: the
+// first alone, the six in batches of at most max_batch_size (4). Every result checked.
+void RunOneThenSixQueued(Fixture& f) {
   auto first = Job(f.loaded);
   auto first_done = first->result.get_future();
   ASSERT_TRUE(f.batcher->Submit(first).ok());
@@ -65,6 +64,13 @@ TEST(Batcher, QueuedFramesRunAsOneBatch) {
     EXPECT_EQ(r->disparity.sizes(), (std::vector<int64_t>{1, 64, 128}));
     EXPECT_FLOAT_EQ(r->disparity[0][10][10].item<float>(), 0.25f);
   }
+}
+
+TEST(Batcher, QueuedFramesRunAsOneBatch) {
+  BatcherOptions o;
+  o.max_batch_size = 4;
+  Fixture f(o);
+  RunOneThenSixQueued(f);
   EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1, 4, 2}));
 }
 
@@ -76,20 +82,7 @@ TEST(Batcher, ReportsBatchesWaitsAndDepthsThroughTheEngineInterface) {
   o.max_batch_size = 4;
   testing::RecordingMetrics recorded;
   Fixture f(o, &recorded);
-  auto first = Job(f.loaded);
-  auto first_done = first->result.get_future();
-  ASSERT_TRUE(f.batcher->Submit(first).ok());
-  f.model->WaitEntered(1);
-  std::vector<std::shared_ptr<BatchJob>> jobs;
-  std::vector<std::future<StatusOr<BatchOutput>>> done;
-  for (int i = 0; i < 6; ++i) {
-    jobs.push_back(Job(f.loaded));
-    done.push_back(jobs.back()->result.get_future());
-    ASSERT_TRUE(f.batcher->Submit(jobs.back()).ok());
-  }
-  f.model->Release();
-  ASSERT_TRUE(first_done.get().ok());
-  for (auto& d : done) ASSERT_TRUE(d.get().ok());
+  RunOneThenSixQueued(f);
   f.batcher->Stop();
   const auto r = recorded.Get();
   EXPECT_EQ(r.batch_sizes, (std::vector<int>{1, 4, 2}));
@@ -99,6 +92,7 @@ TEST(Batcher, ReportsBatchesWaitsAndDepthsThroughTheEngineInterface) {
   EXPECT_EQ(r.queue_depth.at("live"), 0);
   EXPECT_EQ(r.queue_depth.at("background"), 0);
 }
+
 
 TEST(Batcher, FullQueueIsRefusedAtOnceWithResourceExhausted) {
   BatcherOptions o;

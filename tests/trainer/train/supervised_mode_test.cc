@@ -10,7 +10,8 @@
 namespace scat::train {
 namespace {
 
-TEST(SupervisedModeTest, LossFallsOnAFixedBatchAndPoseIsUntouched) {
+// Mode supervised at 64x64, Adam 1e-3, one thread, seeded.
+TrainConfig SmallConfig() {
   torch::set_num_threads(1);
   torch::manual_seed(0);
   TrainConfig c;
@@ -18,6 +19,11 @@ TEST(SupervisedModeTest, LossFallsOnAFixedBatchAndPoseIsUntouched) {
   c.width = 64;
   c.height = 64;
   c.learning_rate = 1e-3;
+  return c;
+}
+
+TEST(SupervisedModeTest, LossFallsOnAFixedBatchAndPoseIsUntouched) {
+  TrainConfig c = SmallConfig();
   Architecture a;
   a.width = 64;
   a.height = 64;
@@ -66,13 +72,7 @@ TEST(SupervisedModeTest, LossFallsOnAFixedBatchAndPoseIsUntouched) {
 // loss falls a lot) while a frozen depth network (train.freeze_depth_steps) stays as it was;
 // a batch without exact poses is refused.
 TEST(SupervisedModeTest, PoseLossFallsOnAFixedBatchWhileFrozenDepthIsUntouched) {
-  torch::set_num_threads(1);
-  torch::manual_seed(0);
-  TrainConfig c;
-  c.mode = "supervised";
-  c.width = 64;
-  c.height = 64;
-  c.learning_rate = 1e-3;
+  TrainConfig c = SmallConfig();
   c.pose_weight = 1.0;
   c.freeze_depth_steps = 1000;
   ASSERT_TRUE(TrainsPoseNetwork(c, DefaultFrameIds()));
