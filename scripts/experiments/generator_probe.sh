@@ -9,6 +9,8 @@
 #   generator learning rate 1e-4 (the paper's), 1e-3, 1e-2
 #   ε at 640x192: 20, 60, 135 (default), 180 (scaled to the training size by the trainer)
 #   κ (mode scat's SDN skip scale): 0.3, 0.5, 0.7 (default), 1.0
+#   generator: the image-conditioned one (scat.generator=image) at 1e-4 and 1e-3, against
+#   the noise-only default (the lr sweep)
 # Resumable: a finished run has <run>/done and its summary <OUT>/summary/<name>.json; a killed
 # run continues from its last.ckpt; the report is written from whatever summaries exist
 # (missing rows are marked):
@@ -28,7 +30,7 @@ BATCH=${BATCH:-4}
 SEED=${SEED:-1}
 MODE=${MODE:-scat}
 PRETRAIN_STEPS=${PRETRAIN_STEPS:-300}
-SWEEPS=${SWEEPS:-"lr eps kappa"}
+SWEEPS=${SWEEPS:-"lr gen eps kappa"}
 RESULTS=${RESULTS:-docs/results/generator_probe.md}
 BIN="$BUILD_DIR/bin"
 
@@ -38,7 +40,9 @@ if [ -z "${SKIP_BUILD:-}" ]; then
 fi
 mkdir -p "$OUT/summary" "$(dirname "$RESULTS")"
 
-DATA="$OUT/tinycity"
+# DATA and PRETRAIN_CKPT may name another experiment's TinyCity and start (e.g. pose_start.sh's
+# pretrain_depth_pose, made with the same settings) instead of making them again.
+DATA=${DATA:-$OUT/tinycity}
 if [ ! -f "$DATA/splits/train_files.txt" ]; then
   "$BIN/scat-synth" --output "$DATA" --sequences 40 --frames 12 --width "$W" --height "$H" --seed 2026 --no-stereo \
     --min-speed 0.5
@@ -49,6 +53,11 @@ common="--data $DATA --set model.width=$W --set model.height=$H --set train.batc
 
 # The shared start: supervised depth and exact-pose pre-training together.
 pre="$OUT/runs/pretrain"
+if [ -n "${PRETRAIN_CKPT:-}" ]; then
+  mkdir -p "$pre"
+  ln -sfn "$(realpath "$PRETRAIN_CKPT")" "$pre/last.ckpt"
+  echo "linked $PRETRAIN_CKPT" > "$pre/done"
+fi
 if [ ! -f "$pre/done" ]; then
   if [ -f "$pre/last.ckpt" ]; then
     "$BIN/scat-train" --resume --output "$pre"
@@ -104,14 +113,16 @@ for sweep in $SWEEPS; do
     lr) for v in 1e-4 1e-3 1e-2; do run_one "lr_$v" --set scat.generator_lr="$v"; done ;;
     eps) for v in 20 60 135 180; do run_one "eps_$v" --set scat.epsilon="$v"; done ;;
     kappa) for v in 0.3 0.5 0.7 1.0; do run_one "kappa_$v" --set scat.kappa="$v"; done ;;
-    *) echo "unknown sweep $sweep (lr, eps, kappa)" >&2; exit 2 ;;
+    gen) for v in 1e-4 1e-3; do run_one "image_lr_$v" --set scat.generator=image --set scat.generator_lr="$v"; done ;;
+    *) echo "unknown sweep $sweep (lr, eps, kappa, gen)" >&2; exit 2 ;;
   esac
 done
 
 /usr/bin/python3 - "$OUT/summary" "$RESULTS" "W=$W H=$H STEPS=$STEPS PROBE=$PROBE BATCH=$BATCH SEED=$SEED MODE=$MODE PRETRAIN_STEPS=$PRETRAIN_STEPS" <<'PY'
 import json, os, sys
 d, results, budget = sys.argv[1:4]
-expected = [f"lr_{v}" for v in ("1e-4", "1e-3", "1e-2")] + [f"eps_{v}" for v in (20, 60, 135, 180)] + \
+expected = [f"lr_{v}" for v in ("1e-4", "1e-3", "1e-2")] + [f"image_lr_{v}" for v in ("1e-4", "1e-3")] + \
+           [f"eps_{v}" for v in (20, 60, 135, 180)] + \
            [f"kappa_{v}" for v in ("0.3", "0.5", "0.7", "1.0")]
 lines = ["# Is the generator adversarial? L_adv under the generator's δ against white noise of the same norm", "",
          "Written by `scripts/experiments/generator_probe.sh` from `" + d + "/*.json` (do not edit by hand).", "",
