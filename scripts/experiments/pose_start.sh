@@ -78,7 +78,11 @@ def curve(run):
     if not os.path.exists(p):
         return None
     rows = [json.loads(l) for l in open(p) if l.strip()]
-    return [(r["step"], r["val_abs_rel"], r.get("val_a1")) for r in rows if "val_abs_rel" in r]
+    by_step = {}  # a resumed run may validate a step twice: keep the last
+    for r in rows:
+        if "val_abs_rel" in r:
+            by_step[r["step"]] = (r["step"], r["val_abs_rel"], r.get("val_a1"))
+    return [by_step[s] for s in sorted(by_step)]
 names = ["pretrain_depth", "pretrain_depth_pose", "fresh_pose", "exact_pose", "scratch"]
 lines = ["# Self-supervised fine-tuning from a supervised start: fresh against pre-trained pose network", "",
          "Written by `scripts/experiments/pose_start.sh` (do not edit by hand). TinyCity validation split, "
