@@ -54,3 +54,19 @@ for lib in libblas.so.3 liblapack.so.3; do
     fi
   fi
 done
+
+# buf (npm @bufbuild/buf): the generic gRPC client an operator would point at the server; the
+# end-to-end test lists every method over server reflection with it. Optional: without npm or
+# the registry the test skips that part and says so.
+BUF_VERSION=1.76.0
+if ! command -v buf >/dev/null 2>&1 || [ "$(buf --version 2>/dev/null)" != "$BUF_VERSION" ]; then
+  if command -v npm >/dev/null 2>&1; then
+    if ${SUDO:-} npm install -g --silent "@bufbuild/buf@$BUF_VERSION" >/dev/null 2>&1; then
+      echo "setup: buf $BUF_VERSION installed (npm)"
+    else
+      echo "setup: warning: npm could not install @bufbuild/buf@$BUF_VERSION; the reflection e2e check will skip"
+    fi
+  else
+    echo "setup: no npm: buf not installed; the reflection e2e check will skip"
+  fi
+fi

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "grpc/health/v1/health.pb.h"
+
 namespace scat::serve {
 namespace {
 
@@ -85,6 +87,11 @@ StatusOr<std::unique_ptr<DepthServer>> DepthServer::Create(const ServerOptions& 
   ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> creds, Credentials(options));
 
   grpc::EnableDefaultHealthCheckService(true);
+  // gRPC's built-in health service does not register grpc.health.v1's descriptors, so
+  // reflection would list a service it cannot describe and generic tools (buf curl, grpcurl)
+  // give up on the whole server. Referencing the generated descriptor links health.pb.o out
+  // of scat_proto and registers it in the generated pool reflection reads.
+  (void)grpc::health::v1::HealthCheckRequest::descriptor();
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   const std::string addr = options.host + ":" + std::to_string(options.port);

@@ -281,6 +281,41 @@ int FreePort() {
   return ntohs(addr.sin_port);
 }
 
+// What an operator's generic tool sees over server reflection: `buf curl --list-methods` (npm
+// @bufbuild/buf, installed by scripts/setup.sh) must describe every service reflection lists
+// (it once failed on grpc.health.v1.Health, whose descriptors gRPC's built-in health service
+// never registered), and can then call the health service by name.
+TEST_F(ServeClientE2E, ReflectionDescribesEveryListedService) {
+  Outcome which = Shell("command -v buf");
+  if (which.code != 0) GTEST_SKIP() << "no buf on PATH (scripts/setup.sh installs it with npm when npm is there)";
+  const std::string buf = "buf curl --protocol grpc --http2-prior-knowledge ";
+  const std::string url = "http://" + server_;
+  Outcome services = Shell(buf + "--list-services " + url);
+  ASSERT_EQ(services.code, 0) << services.output;
+  Outcome methods = Shell(buf + "--list-methods " + url);
+  ASSERT_EQ(methods.code, 0) << methods.output;
+  for (const char* svc : {"grpc.health.v1.Health", "grpc.reflection.v1alpha.ServerReflection", "scatdepth.v1.DepthService"}) {
+    EXPECT_NE(services.output.find(svc), std::string::npos) << services.output;
+  }
+  // Every listed service has its methods listed.
+  std::istringstream lines(services.output);
+  std::string svc;
+  int listed = 0;
+  while (std::getline(lines, svc)) {
+    if (svc.empty()) continue;
+    ++listed;
+    EXPECT_NE(methods.output.find(svc + "/"), std::string::npos) << svc << " has no methods in:\n" << methods.output;
+  }
+  EXPECT_GE(listed, 3);
+  for (const char* m : {"grpc.health.v1.Health/Check", "grpc.health.v1.Health/Watch", "scatdepth.v1.DepthService/Estimate",
+                        "scatdepth.v1.DepthService/StressTest", "scatdepth.v1.DepthService/GetModelMetadata"}) {
+    EXPECT_NE(methods.output.find(m), std::string::npos) << m << " missing from:\n" << methods.output;
+  }
+  Outcome ready = Shell(buf + "-d '{\"service\":\"scatdepth.v1.DepthService\"}' " + url + "/grpc.health.v1.Health/Check");
+  EXPECT_EQ(ready.code, 0) << ready.output;
+  EXPECT_NE(ready.output.find("\"SERVING\""), std::string::npos) << ready.output;
+}
+
 TEST_F(ServeClientE2E, PrometheusServerScrapesTheMetricsPort) {
   const std::string prom = "/usr/bin/prometheus";
   if (!fs::exists(prom)) GTEST_SKIP() << "no " << prom << " (scripts/setup.sh installs Debian's prometheus)";
