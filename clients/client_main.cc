@@ -354,7 +354,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough();  // --server and --timeout may follow the sub-command
   ClientOptions opts;
-  app.add_option("--server", opts.server, "host:port of scat-serve")->capture_default_str();
+  app.add_option("--server", opts.server, "host:port of scat-serve, or a gRPC target (dns:///name:port, ipv4:a:p,b:q)")
+      ->capture_default_str();
+  app.add_option("--lb", opts.load_balancing, "load balancing over the target's addresses: pick_first | round_robin")
+      ->check(CLI::IsMember({"pick_first", "round_robin"}));
   app.add_option("--timeout", opts.timeout_seconds, "deadline of each call, seconds")->capture_default_str();
   std::string token_file, tls_ca, tls_cert, tls_key;
   app.add_option("--token-file", token_file, "file with the server's bearer token");

@@ -38,6 +38,7 @@ DepthClient::DepthClient(const ClientOptions& options) : options_(options) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(options.max_message_bytes);
   args.SetMaxSendMessageSize(options.max_message_bytes);
+  if (!options.load_balancing.empty()) args.SetLoadBalancingPolicyName(options.load_balancing);
   std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
   if (options.use_tls || !options.tls_ca_pem.empty() || !options.tls_cert_pem.empty()) {
     grpc::SslCredentialsOptions ssl;

@@ -21,8 +21,14 @@ namespace scat::client {
 namespace pb = ::scatdepth::v1;
 
 struct ClientOptions {
-  // host:port of scat-serve. Default: "127.0.0.1:50051".
+  // scat-serve: host:port, or any gRPC target (`dns:///name:port` resolves every address of
+  // a name, e.g. a Kubernetes headless Service; `ipv4:a:p,b:q` a fixed list). Default:
+  // "127.0.0.1:50051".
   std::string server = "127.0.0.1:50051";
+  // gRPC's load-balancing policy over the target's addresses: "pick_first" (one connection)
+  // or "round_robin" (calls spread over every ready address; one that stops is routed
+  // around). Empty: gRPC's default (pick_first). Default: empty.
+  std::string load_balancing;
   // Deadline of each unary call and of a whole stress test, seconds. Default: 30.
   double timeout_seconds = 30;
   // Largest message received or sent. Default: 64 MiB (the server's default).

@@ -75,37 +75,11 @@ class ServeClientE2E : public ::testing::Test {
     const std::string canaries = tmp_ / "canaries";
     fs::create_directories(canaries);
     fs::copy_file(frame_, canaries + "/c0.png");
-
-    std::vector<std::string> args = {bin_ + "/scat-serve", "--model", model_, "--host", "127.0.0.1", "--port", "0",
-                                     "--metrics-host", "127.0.0.1", "--metrics-port", "0", "--warmup-runs", "1",
-                                     "--drain-grace-seconds", "5", "--probe-interval-seconds", "3600",
-                                     "--probe-canary-dir", canaries};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-    ASSERT_EQ(posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&fa);
-
-    // The log names the ports it bound ("event=listening address=127.0.0.1:P
-    // metrics=http://127.0.0.1:M/metrics ...") and says "event=ready" once the model is warm.
-    const std::regex ports(R"(event=listening address=127\.0\.0\.1:(\d+) metrics=http://127\.0\.0\.1:(\d+)/metrics)");
-    for (int i = 0; i < 1200; ++i) {
-      const std::string text = ReadText(log_);
-      std::smatch m;
-      if (std::regex_search(text, m, ports) && text.find("event=ready") != std::string::npos) {
-        port_ = std::stoi(m[1]);
-        metrics_port_ = std::stoi(m[2]);
-        break;
-      }
-      int status;
-      ASSERT_EQ(::waitpid(pid_, &status, WNOHANG), 0) << "scat-serve exited:\n" << text;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    ASSERT_GT(port_, 0) << ReadText(log_);
+    Launch(log_, {"--probe-interval-seconds", "3600", "--probe-canary-dir", canaries}, &main_);
+    if (HasFatalFailure()) return;
+    pid_ = main_.pid;
+    port_ = main_.port;
+    metrics_port_ = main_.metrics_port;
     server_ = "127.0.0.1:" + std::to_string(port_);
   }
   void TearDown() override {
@@ -114,10 +88,51 @@ class ServeClientE2E : public ::testing::Test {
       ::waitpid(pid_, nullptr, 0);
     }
   }
+
+  struct ServeProcess {
+    pid_t pid = -1;
+    int port = 0, metrics_port = 0;
+  };
+  // Starts scat-serve on the tiny model with free loopback ports (logging to `log`, with
+  // `extra` arguments) and waits until it is ready.
+  void Launch(const std::string& log, const std::vector<std::string>& extra, ServeProcess* p) {
+    std::vector<std::string> args = {bin_ + "/scat-serve", "--model", model_, "--host", "127.0.0.1", "--port", "0",
+                                     "--metrics-host", "127.0.0.1", "--metrics-port", "0", "--warmup-runs", "1",
+                                     "--drain-grace-seconds", "5"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    ASSERT_EQ(posix_spawn(&p->pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+
+    // The log names the ports it bound ("event=listening address=127.0.0.1:P
+    // metrics=http://127.0.0.1:M/metrics ...") and says "event=ready" once the model is warm.
+    const std::regex ports(R"(event=listening address=127\.0\.0\.1:(\d+) metrics=http://127\.0\.0\.1:(\d+)/metrics)");
+    for (int i = 0; i < 1200; ++i) {
+      const std::string text = ReadText(log);
+      std::smatch m;
+      if (std::regex_search(text, m, ports) && text.find("event=ready") != std::string::npos) {
+        p->port = std::stoi(m[1]);
+        p->metrics_port = std::stoi(m[2]);
+        break;
+      }
+      int status;
+      ASSERT_EQ(::waitpid(p->pid, &status, WNOHANG), 0) << "scat-serve exited:\n" << text;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    ASSERT_GT(p->port, 0) << ReadText(log);
+  }
+
   std::string Client(const std::string& args) { return bin_ + "/scat-client " + args + " --server " + server_; }
 
   TempDir tmp_;
   std::string bin_, model_, frame_, log_, server_;
+  ServeProcess main_;
   pid_t pid_ = -1;
   int port_ = 0, metrics_port_ = 0;
 };
@@ -314,6 +329,55 @@ TEST_F(ServeClientE2E, ReflectionDescribesEveryListedService) {
   Outcome ready = Shell(buf + "-d '{\"service\":\"scatdepth.v1.DepthService\"}' " + url + "/grpc.health.v1.Health/Check");
   EXPECT_EQ(ready.code, 0) << ready.output;
   EXPECT_NE(ready.output.find("\"SERVING\""), std::string::npos) << ready.output;
+}
+
+// Client-side balancing with gRPC's own resolver and policy: `--lb round_robin` over two
+// servers sends calls to both; after one stops (SIGTERM, drained), every call still succeeds
+// on the other. pick_first (the default) sticks to one.
+TEST_F(ServeClientE2E, RoundRobinSpreadsCallsAndRoutesAroundAStoppedServer) {
+  ServeProcess second;
+  Launch(tmp_ / "serve2.log", {}, &second);
+  ASSERT_FALSE(HasFatalFailure());
+  const std::string both = "ipv4:127.0.0.1:" + std::to_string(port_) + ",127.0.0.1:" + std::to_string(second.port);
+  auto ok_calls = [](int metrics_port) {  // scat_requests_total{method="Estimate",code="OK"}, 0 when absent
+    std::istringstream text(HttpGet(metrics_port, "/metrics"));
+    std::string line;
+    double total = 0;
+    while (std::getline(text, line)) {
+      if (line.rfind("scat_requests_total{", 0) == 0 && line.find("method=\"Estimate\"") != std::string::npos &&
+          line.find("code=\"OK\"") != std::string::npos) {
+        total += std::stod(line.substr(line.rfind(' ') + 1));
+      }
+    }
+    return total;
+  };
+  const std::string bench = bin_ + "/scat-client bench --synthetic 128x64 --concurrency 2 --server " + both;
+  Outcome rr = Shell(bench + " --lb round_robin --requests 20");
+  ASSERT_EQ(rr.code, 0) << rr.output;
+  EXPECT_NE(rr.output.find("20 ok"), std::string::npos) << rr.output;
+  const double a = ok_calls(metrics_port_), b = ok_calls(second.metrics_port);
+  EXPECT_GE(a, 5) << "first server";
+  EXPECT_GE(b, 5) << "second server";
+  EXPECT_EQ(a + b, 20);
+
+  Outcome first = Shell(bench + " --lb pick_first --requests 10");
+  ASSERT_EQ(first.code, 0) << first.output;
+  const double a1 = ok_calls(metrics_port_) - a, b1 = ok_calls(second.metrics_port) - b;
+  EXPECT_EQ(a1 + b1, 10);
+  EXPECT_TRUE(a1 == 0 || b1 == 0) << "pick_first used both: " << a1 << " and " << b1;
+
+  ASSERT_EQ(::kill(second.pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(second.pid, &status, 0), second.pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  Outcome after = Shell(bench + " --lb round_robin --requests 12");
+  ASSERT_EQ(after.code, 0) << after.output;
+  EXPECT_NE(after.output.find("12 ok"), std::string::npos) << after.output;
+  EXPECT_EQ(ok_calls(metrics_port_) - a - a1, 12);
+
+  Outcome bad = Shell(bin_ + "/scat-client health --lb random --server " + server_);
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find("--lb"), std::string::npos) << bad.output;
 }
 
 TEST_F(ServeClientE2E, PrometheusServerScrapesTheMetricsPort) {
