@@ -4,7 +4,8 @@
 file(GLOB_RECURSE SCAT_CLIENT_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cc)
 add_library(scat_clients STATIC ${SCAT_CLIENT_SRCS})
 target_link_libraries(scat_clients PUBLIC scat_proto gRPC::grpc++)
-target_include_directories(scat_clients PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(scat_clients PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<INSTALL_INTERFACE:include/scatdepth_client>)
 target_compile_options(scat_clients PRIVATE ${SCAT_WARNINGS})
 
 add_executable(scat-client ${CMAKE_CURRENT_SOURCE_DIR}/client_main.cc)
@@ -33,3 +34,34 @@ if(SCAT_PYTHON3_CLIENT AND TARGET scat_proto_python)
     VERBATIM)
   add_custom_target(scat_python_wheel ALL DEPENDS ${wheel})
 endif()
+
+# The C++ client, installable: `cmake --install <build> --component client [--prefix P]` puts
+# libscat_clients.a + libscat_proto.a, the client header and the generated message/stub
+# headers under P/include/scatdepth_client/, a CMake package (find_package(scatdepth_client
+# CONFIG) -> scatdepth::client, with a version file) and a pkg-config file. Tested by
+# tests/clients/install (an out-of-tree program built against the installed copy both ways).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(CMAKE_INSTALL_INCLUDEDIR include)  # the targets' INSTALL_INTERFACE says include/scatdepth_client
+set(SCAT_CLIENT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/scatdepth_client)
+set_target_properties(scat_clients PROPERTIES EXPORT_NAME client)
+set_target_properties(scat_proto PROPERTIES EXPORT_NAME proto)
+install(TARGETS scat_clients scat_proto EXPORT scatdepth_clientTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT client)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/cpp/depth_client.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scatdepth_client/clients/cpp COMPONENT client)
+install(DIRECTORY ${CMAKE_BINARY_DIR}/proto_gen/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scatdepth_client
+        COMPONENT client FILES_MATCHING PATTERN "*.pb.h")
+install(EXPORT scatdepth_clientTargets NAMESPACE scatdepth:: DESTINATION ${SCAT_CLIENT_CMAKE_DIR} COMPONENT client)
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/scatdepth_clientConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/scatdepth_clientConfig.cmake
+                              INSTALL_DESTINATION ${SCAT_CLIENT_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/scatdepth_clientConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scatdepth_clientConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/scatdepth_clientConfigVersion.cmake
+        DESTINATION ${SCAT_CLIENT_CMAKE_DIR} COMPONENT client)
+# pkg-config: the prefix is fixed at configure time (CMAKE_INSTALL_PREFIX); `pkg-config
+# --define-prefix` relocates it to wherever the .pc file was installed.
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/scatdepth_client.pc.in ${CMAKE_CURRENT_BINARY_DIR}/scatdepth_client.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scatdepth_client.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT client)

@@ -51,7 +51,8 @@ endforeach()
 
 # Generated code is not ours: no -Werror, its headers are SYSTEM for our targets.
 add_library(scat_proto STATIC ${cc_srcs})
-target_include_directories(scat_proto SYSTEM PUBLIC ${SCAT_PROTO_GEN})
+target_include_directories(scat_proto SYSTEM PUBLIC $<BUILD_INTERFACE:${SCAT_PROTO_GEN}>
+                                                  $<INSTALL_INTERFACE:include/scatdepth_client>)
 target_link_libraries(scat_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 
 if(py_outs)
