@@ -7,6 +7,7 @@
 #include <cstring>
 #include <vector>
 
+#include "core/estimator/depth_stats.h"
 #include "core/io/colormap.h"
 #include "core/io/depth_png.h"
 #include "core/io/image.h"
@@ -93,15 +94,12 @@ Status FillEstimateResponse(const FrameResult& result, pb::OutputFormat format, 
       out->set_depth(reinterpret_cast<const char*>(c.data), c.total() * sizeof(float));
     }
   }
-  double lo = 0, hi = 0;
-  cv::minMaxLoc(depth, &lo, &hi);
-  std::vector<float> v(depth.begin<float>(), depth.end<float>());
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  ASSIGN_OR_RETURN(const DepthStats stats, ComputeDepthStats(depth));
   auto* st = out->mutable_stats();
-  st->set_min(static_cast<float>(lo));
-  st->set_max(static_cast<float>(hi));
-  st->set_mean(static_cast<float>(cv::mean(depth)[0]));
-  st->set_median(v[v.size() / 2]);
+  st->set_min(stats.min);
+  st->set_max(stats.max);
+  st->set_mean(stats.mean);
+  st->set_median(stats.median);
   ToProto(result.model->identity, out->mutable_model());
   auto* t = out->mutable_timings();
   t->set_queue_seconds(result.queue_seconds);
