@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Builds the fuzz targets in fuzz/ with clang's libFuzzer, AddressSanitizer and UBSan (only
+# the core sources each needs; OpenCV stays uninstrumented) and runs each for SECONDS
+# (default 60) from a seed corpus the script writes, keeping the corpus in out/fuzz/corpus/
+# between runs. Prints per target: executions, exec/s, corpus size, coverage, and any crash
+# (the crashing input is left in out/fuzz/). Needs Debian's clang (scripts/setup.sh does not
+# install it: this is not part of CI, whose replay tests are tests/fuzz/).
+#
+#   scripts/fuzz.sh                 # both targets, 60 s each
+#   SECONDS_EACH=600 TARGETS=image_decode scripts/fuzz.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SECONDS_EACH=${SECONDS_EACH:-60}
+TARGETS=${TARGETS:-"kitti_text image_decode"}
+OUT=${OUT:-out/fuzz}
+CXX=${CXX:-clang++}
+command -v "$CXX" > /dev/null || { echo "fuzz: $CXX not found (apt-get install clang)"; exit 2; }
+mkdir -p "$OUT"
+FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I. $(pkg-config --cflags opencv4) -isystem /usr/include/torch/csrc/api/include"
+
+sources() {
+  case "$1" in
+    kitti_text) echo "core/kitti/split.cc core/kitti/calib.cc core/kitti/poses.cc core/util/status.cc core/io/file.cc" ;;
+    image_decode) echo "core/io/image.cc core/util/status.cc core/io/file.cc" ;;
+    *) echo "unknown target $1" >&2; exit 2 ;;
+  esac
+}
+libs() {
+  case "$1" in
+    image_decode) echo "-lopencv_imgcodecs -lopencv_imgproc -lopencv_core" ;;
+    kitti_text) echo "-ltorch -ltorch_cpu -lc10" ;;  # calib.h reaches core/geometry (LibTorch types)
+  esac
+}
+
+seed() {  # writes a seed corpus for target $1 into $2 (kept if it exists)
+  mkdir -p "$2"
+  case "$1" in
+    kitti_text)
+      printf '2011_09_26/2011_09_26_drive_0001_sync 3 l\n2000_01_01/2000_01_01_drive_0002_sync 17 r\n' > "$2/split.txt"
+      printf '1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0.001 0.01 0 1 0 0 -0.001 0 1 1.37\n' > "$2/poses.txt"
+      printf 'calib_time: 09-Jan-2012 13:57:47\nS_rect_02: 1.242000e+03 3.750000e+02\nP_rect_02: 7.215377e+02 0 6.095593e+02 4.485728e+01 0 7.215377e+02 1.728540e+02 2.163791e-01 0 0 1 2.745884e-03\nR_rect_02: 1 0 0 0 1 0 0 0 1\n' > "$2/cam.txt"
+      printf 'calib_time: 15-Mar-2012 11:37:16\nR: 1 0 0 0 1 0 0 0 1\nT: -4.069766e-03 -7.631618e-02 -2.717806e-01\n' > "$2/velo.txt"
+      ;;
+    image_decode)
+      /usr/bin/python3 -c "import cv2, numpy as np; im=(np.arange(24*40*3)%251).astype(np.uint8).reshape(24,40,3); cv2.imwrite('$2/a.png', im); cv2.imwrite('$2/b.jpg', im)" 2>/dev/null ||
+        printf '\x89PNG\r\n\x1a\n' > "$2/header.png"
+      ;;
+  esac
+}
+
+for t in $TARGETS; do
+  bin="$OUT/${t}_fuzz"
+  # shellcheck disable=SC2046
+  "$CXX" $FLAGS "fuzz/${t}_fuzz.cc" $(sources "$t") -o "$bin" $(libs "$t")
+  corpus="$OUT/corpus/$t"
+  [ -d "$corpus" ] || seed "$t" "$corpus"
+  log="$OUT/$t.log"
+  set +e
+  (cd "$OUT" && "./${t}_fuzz" -max_total_time="$SECONDS_EACH" -max_len=65536 -rss_limit_mb=2048 -print_final_stats=1 \
+     "corpus/$t" > "$t.log" 2>&1)
+  rc=$?
+  set -e
+  execs=$(grep -m1 "stat::number_of_executed_units" "$log" | awk '{print $2}')
+  rate=$(grep -m1 "stat::average_exec_per_sec" "$log" | awk '{print $2}')
+  cov=$(grep -E "^#[0-9]+.*cov:" "$log" | tail -1 | sed -E 's/.*cov: ([0-9]+).*/\1/')
+  files=$(find "$corpus" -type f | wc -l)
+  verdict=$([ $rc -eq 0 ] && echo "no crash" || echo "CRASH (rc $rc, see $log and $OUT/crash-*)")
+  echo "fuzz $t: ${SECONDS_EACH} s, ${execs:-?} executions, ${rate:-?} exec/s, coverage ${cov:-?} edges, corpus $files files: $verdict"
+done
