@@ -2,22 +2,12 @@
 // size limits). Properties: no crash; a decoded image is 3-channel 8-bit, within the limits,
 // and as large as its header said (ProbeImageSize) whenever both succeed.
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string_view>
 
 #include "core/io/image.h"
+#include "fuzz/fuzz_check.h"
 
-namespace {
-
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "fuzz property violated: %s\n", what);
-    std::abort();
-  }
-}
-
-}  // namespace
+using scat::fuzz::Check;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);

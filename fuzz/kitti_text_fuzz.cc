@@ -3,25 +3,16 @@
 //  - a parser returns an error Status or a value, never throws or crashes;
 //  - what parses, formats and parses again to the same value (split entries, poses; the
 //    calibration's cameras), so Format and Parse agree on everything Parse accepts.
+#include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <string_view>
 
 #include "core/kitti/calib.h"
 #include "core/kitti/poses.h"
 #include "core/kitti/split.h"
+#include "fuzz/fuzz_check.h"
 
-namespace {
-
-void Check(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "fuzz property violated: %s\n", what);
-    std::abort();
-  }
-}
-
-}  // namespace
+using scat::fuzz::Check;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
