@@ -25,6 +25,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A video folder's intrinsics file: `given`, or <folder>/intrinsics.txt when empty.
+std::string IntrinsicsFile(const std::string& folder, const std::string& given) {
+  return given.empty() ? folder + "/intrinsics.txt" : given;
+}
+
 constexpr const char* kTrainPrefix = "train.";
 
 bool FileExists(const std::string& p) {
@@ -140,8 +145,8 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
     spdlog::info("training split {}: {} samples ({} skipped: a neighbour frame is missing)", split,
                  samples.samples.size(), samples.skipped_missing_neighbours);
   } else {
-    const std::string intr = config.video_intrinsics.empty() ? config.data_root + "/intrinsics.txt" : config.video_intrinsics;
-    ASSIGN_OR_RETURN(samples, VideoFolderSamples(config.data_root, intr, t->frame_ids_));
+    ASSIGN_OR_RETURN(samples, VideoFolderSamples(config.data_root, IntrinsicsFile(config.data_root, config.video_intrinsics),
+                                                 t->frame_ids_));
     spdlog::info("video folder {}: {} samples ({} frames at the ends skipped)", config.data_root, samples.samples.size(),
                  samples.skipped_missing_neighbours);
   }
@@ -235,7 +240,7 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   dopt.augment_options.noise_prob = config.noise_prob;
   dopt.augment_options.noise_std_max = config.noise_std_max;
   dopt.load_depth_gt = config.mode == "supervised";
-  dopt.load_poses = config.mode == "supervised" && t->pose_;
+  dopt.load_poses = config.mode == "supervised" && config.pose_weight > 0;  // not for data.aux_root alone
   dopt.frame_cache_bytes = static_cast<size_t>(config.frame_cache_mb) << 20;
   if (config.mode == "da") {
     ASSIGN_OR_RETURN(dopt.corruption, InputCorruptionOf(config));
@@ -244,8 +249,8 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   }
   t->train_ = std::make_shared<MonoDataset>(std::move(samples), dopt);
   if (!config.aux_root.empty()) {
-    const std::string intr = config.aux_intrinsics.empty() ? config.aux_root + "/intrinsics.txt" : config.aux_intrinsics;
-    ASSIGN_OR_RETURN(auto aux_samples, VideoFolderSamples(config.aux_root, intr, t->frame_ids_));
+    ASSIGN_OR_RETURN(auto aux_samples, VideoFolderSamples(config.aux_root, IntrinsicsFile(config.aux_root, config.aux_intrinsics),
+                                                          t->frame_ids_));
     if (static_cast<int>(aux_samples.samples.size()) < config.batch_size) {
       return InvalidArgumentError("data.aux_root " + config.aux_root + " has " + std::to_string(aux_samples.samples.size()) +
                                   " samples, fewer than one batch of " + std::to_string(config.batch_size));
@@ -257,18 +262,17 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
     aopt.load_poses = false;
     aopt.seed = dopt.seed + 1;
     t->aux_ = std::make_shared<MonoDataset>(std::move(aux_samples), aopt);
-    LoaderOptions alopt;
-    alopt.batch_size = config.batch_size;
-    alopt.num_workers = config.num_workers;
-    alopt.prefetch_batches = config.prefetch_batches;
-    alopt.seed = static_cast<uint64_t>(config.seed) + 1;
-    t->aux_loader_ = std::make_unique<DataLoader>(t->aux_, alopt);
   }
   LoaderOptions lopt;
   lopt.batch_size = config.batch_size;
   lopt.num_workers = config.num_workers;
   lopt.prefetch_batches = config.prefetch_batches;
   lopt.seed = static_cast<uint64_t>(config.seed);
+  if (t->aux_) {
+    LoaderOptions alopt = lopt;
+    alopt.seed = lopt.seed + 1;
+    t->aux_loader_ = std::make_unique<DataLoader>(t->aux_, alopt);
+  }
   t->loader_ = std::make_unique<DataLoader>(t->train_, lopt);
   const std::string schedule = ScheduleWarning(config, t->loader_->batches_per_epoch(), t->total_steps());
   if (!schedule.empty()) spdlog::warn("{}", schedule);
@@ -277,16 +281,14 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
 
 StatusOr<Batch> Trainer::NextAuxBatch() {
   const int64_t n = aux_loader_->batches_per_epoch();
-  if (aux_position_ != global_step_) aux_loader_->StartEpoch(global_step_ / n, global_step_ % n);
-  auto next = aux_loader_->Next();
-  if (!next) {  // the epoch ended exactly here: the next one starts
-    aux_loader_->StartEpoch(global_step_ / n, 0);
-    next = aux_loader_->Next();
-    if (!next) return InternalError("the auxiliary loader gave no batch at step " + std::to_string(global_step_));
+  // A new epoch, or a position the loader is not at (the first step, a resume): start there.
+  if (global_step_ % n == 0 || aux_position_ != global_step_) {
+    aux_loader_->StartEpoch(global_step_ / n, global_step_ % n);
   }
+  auto next = aux_loader_->Next();
+  if (!next) return InternalError("the auxiliary loader gave no batch at step " + std::to_string(global_step_));
   if (!next->ok()) return next->status();
   aux_position_ = global_step_ + 1;
-  if ((global_step_ + 1) % n == 0) aux_position_ = -1;  // restart at the next epoch's first batch
   return std::move(next->value());
 }
 

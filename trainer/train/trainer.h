@@ -91,7 +91,7 @@ class Trainer {
   // s mod n of epoch s div n (n batches per epoch), so a resumed run sees the same ones.
   std::shared_ptr<const MonoDataset> aux_;
   std::unique_ptr<DataLoader> aux_loader_;
-  int64_t aux_position_ = -1;  // the global step whose aux batch aux_loader_ hands out next
+  int64_t aux_position_ = -1;  // the global step whose aux batch aux_loader_ hands out next (-1: none started)
   StatusOr<Batch> NextAuxBatch();
   std::string val_root_;
   std::vector<kitti::SplitEntry> val_entries_;
