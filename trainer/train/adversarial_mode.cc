@@ -26,7 +26,10 @@
 // with output.log_every_steps = N shows), between 3 and 5, the
 // adversarial loss is measured once more with δ = white Gaussian noise projected to the same
 // ε (no gradient; batch-norm statistics restored afterwards), so the log shows whether the
-// generator finds harder noise than chance: loss_random and adv_over_random = L_adv / L_random.
+// generator finds harder noise than chance: loss_random and adv_over_random = L_adv / L_random,
+// and random_over_clean = L_random / L_clean (how much noise of this norm hurts at all).
+// scat.probe_noise adds the other reference families of probe_noise.h at the same weights and
+// ε: probe_<family>_over_random = L_family / L_random ("gradient" costs one more backward).
 //
 // Checkpoint state ("train." prefix added by the trainer): adam.*, generator_adam.*,
 // scat.generator.*, scat.history.*, scat.step, scat.cos_hist.
@@ -36,14 +39,17 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "core/checkpoint/module_state.h"
 #include "core/io/file.h"
+#include "core/loss/photometric.h"
 #include "trainer/adversarial/cosine_histogram.h"
 #include "trainer/adversarial/generator_history.h"
 #include "trainer/adversarial/gradient_surgery.h"
 #include "trainer/adversarial/noise_generator.h"
 #include "trainer/adversarial/perturbation.h"
+#include "trainer/adversarial/probe_noise.h"
 #include "trainer/train/mode.h"
 #include "trainer/train/optimizer_state.h"
 #include "trainer/train/self_supervised.h"
@@ -59,6 +65,12 @@ constexpr const char* kHistory = "scat.history.";
 struct Components {
   bool buffer = false, projection = false, ramp = false;
 };
+
+// The probe's families; the config was validated, "white" alone if it was not.
+std::vector<std::string> ProbeFamiliesOf(const TrainConfig& c) {
+  auto families = adv::ParseProbeNoise(c.probe_noise);
+  return families.ok() ? *families : std::vector<std::string>{"white"};
+}
 
 Components ComponentsOf(const TrainConfig& c) {
   if (c.mode != "scat") return {};
@@ -93,7 +105,8 @@ class AdversarialMode : public TrainingMode {
         adam_(theta_, torch::optim::AdamOptions(c_.config.learning_rate)),
         generator_(MakeGenerator(c_.config, c_.device)),
         generator_adam_(generator_->parameters(), torch::optim::AdamOptions(c_.config.generator_lr)),
-        history_(c_.config.buffer_size) {
+        history_(c_.config.buffer_size),
+        probe_families_(ProbeFamiliesOf(c_.config)) {
     if (c_.config.channels_last) {
       ToChannelsLast(*c_.depth);
       if (c_.pose) ToChannelsLast(*c_.pose);
@@ -117,6 +130,8 @@ class AdversarialMode : public TrainingMode {
       auto clean = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
                                          stereo_warmup);
       const double loss_clean = clean.loss.total.item<double>();
+      const bool probing = c_.config.random_probe_every_steps > 0 && (step_ + 1) % c_.config.random_probe_every_steps == 0;
+      const double clean_photometric = probing ? MeanMinReprojection(clean.loss) : 0.0;
       stats.forward_s = SecondsSince(t0);
       if (!std::isfinite(loss_clean)) return FailedPreconditionError("the clean loss is not finite; step skipped");
       auto t1 = std::chrono::steady_clock::now();
@@ -136,6 +151,9 @@ class AdversarialMode : public TrainingMode {
       auto adversarial = SelfSupervisedForward(c_.depth, c_.pose, perturbed, batch, c_.frame_ids, loss_options_, format_,
                                                stereo_warmup);
       const double loss_adv = adversarial.loss.total.item<double>();
+      if (probing && c_.config.probe_depth_error) {
+        ASSIGN_OR_RETURN(stats.extra["probe_generator_abs_rel"], adv::BatchAbsRel(adversarial.disparities[0], batch.depth_gt));
+      }
       stats.forward_s += SecondsSince(t2);
       if (!std::isfinite(loss_adv)) {
         adam_.zero_grad();
@@ -147,11 +165,23 @@ class AdversarialMode : public TrainingMode {
       perturbed = torch::Tensor();
       adv::GradientList g_adv = Gradients(theta_);
       stats.backward_s += SecondsSince(t3);
-      if (c_.config.random_probe_every_steps > 0 && (step_ + 1) % c_.config.random_probe_every_steps == 0) {
+      if (probing) {
         const auto tp = std::chrono::steady_clock::now();
-        const double loss_random = RandomNoiseLoss(batch, stereo_warmup);
+        ASSIGN_OR_RETURN(const ProbeLosses probe, MeasureProbe(batch, stereo_warmup));
+        const double loss_random = probe.losses.at("white");
         stats.extra["loss_random"] = loss_random;
         stats.extra["adv_over_random"] = loss_adv / loss_random;
+        stats.extra["random_over_clean"] = loss_random / loss_clean;
+        for (const auto& [family, loss] : probe.losses) {
+          if (family != "white") stats.extra["probe_" + family + "_over_random"] = loss / loss_random;
+        }
+        for (const auto& [family, abs_rel] : probe.abs_rel) stats.extra["probe_" + family + "_abs_rel"] = abs_rel;
+        // The photometric term (mean over scales of the per-pixel minimum) clean and under
+        // white noise, and its ceiling with auto-masking: the identity errors' minimum, which
+        // no δ can push the minimum above.
+        stats.extra["probe_clean_photometric"] = clean_photometric;
+        stats.extra["probe_white_photometric"] = probe.photometric.at("white");
+        if (loss_options_.automask) stats.extra["probe_identity_ceiling"] = IdentityCeiling(batch);
         stats.extra["probe_s"] = SecondsSince(tp);
       }
 
@@ -274,27 +304,80 @@ class AdversarialMode : public TrainingMode {
     return w;
   }
 
-  // The adversarial branch's loss with white noise of norm ε in place of the generator's δ
-  // (every network-seen frame its own draw), at the present weights, without a gradient; the
-  // networks' buffers (batch-norm running statistics) are put back as they were.
-  double RandomNoiseLoss(const Batch& batch, bool stereo_warmup) {
-    torch::NoGradGuard no_grad;
+  struct ProbeLosses {
+    std::map<std::string, double> losses;       // by family
+    std::map<std::string, double> photometric;  // by family: MeanMinReprojection
+    std::map<std::string, double> abs_rel;  // by family and "clean" (scat.probe_depth_error)
+  };
+
+  // The adversarial branch's loss with δ from each of the probe's noise families in place of
+  // the generator's (every network-seen frame its own draw, projected to ε), at the present
+  // weights and without a parameter gradient; the networks' buffers (batch-norm running
+  // statistics) are put back as they were after every forward.
+  StatusOr<ProbeLosses> MeasureProbe(const Batch& batch, bool stereo_warmup) {
     std::vector<torch::Tensor> buffers, saved;
     for (auto& b : c_.depth->buffers()) buffers.push_back(b);
     if (c_.pose) {
       for (auto& b : c_.pose->buffers()) buffers.push_back(b);
     }
-    for (auto& b : buffers) saved.push_back(b.clone());
-    auto inputs = batch.frames_aug.clone();
-    for (size_t i = 0; i < c_.frame_ids.size(); ++i) {
-      if (c_.frame_ids[i] == kStereoFrameId) continue;
-      auto x = inputs.select(1, static_cast<int64_t>(i));
-      x.copy_(adv::ProjectPerturbation(x, torch::randn_like(x), epsilon_).images);
+    {
+      torch::NoGradGuard no_grad;
+      for (auto& b : buffers) saved.push_back(b.clone());
     }
-    auto out = SelfSupervisedForward(c_.depth, c_.pose, inputs, batch, c_.frame_ids, loss_options_, format_, stereo_warmup);
-    const double loss = out.loss.total.item<double>();
-    for (size_t i = 0; i < buffers.size(); ++i) buffers[i].copy_(saved[i]);
-    return loss;
+    auto restore = [&] {
+      torch::NoGradGuard no_grad;
+      for (size_t i = 0; i < buffers.size(); ++i) buffers[i].copy_(saved[i]);
+    };
+    torch::Tensor gradient;  // ∂L/∂inputs at the clean inputs, for "gradient"
+    if (std::find(probe_families_.begin(), probe_families_.end(), "gradient") != probe_families_.end()) {
+      auto inputs = batch.frames_aug.detach().clone().requires_grad_(true);
+      auto out = SelfSupervisedForward(c_.depth, c_.pose, inputs, batch, c_.frame_ids, loss_options_, format_, stereo_warmup);
+      gradient = torch::autograd::grad({out.loss.total}, {inputs})[0].detach();
+      restore();
+    }
+    torch::NoGradGuard no_grad;
+    ProbeLosses losses;
+    if (c_.config.probe_depth_error) {
+      auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
+                                       stereo_warmup);
+      ASSIGN_OR_RETURN(losses.abs_rel["clean"], adv::BatchAbsRel(out.disparities[0], batch.depth_gt));
+      restore();
+    }
+    for (const auto& family : probe_families_) {
+      auto inputs = batch.frames_aug.clone();
+      for (size_t i = 0; i < c_.frame_ids.size(); ++i) {
+        if (c_.frame_ids[i] == kStereoFrameId) continue;
+        auto x = inputs.select(1, static_cast<int64_t>(i));
+        const auto g = gradient.defined() ? gradient.select(1, static_cast<int64_t>(i)) : torch::Tensor();
+        ASSIGN_OR_RETURN(const torch::Tensor delta, adv::ProbeNoise(family, x, g));
+        x.copy_(adv::ProjectPerturbation(x, delta, epsilon_).images);
+      }
+      auto out = SelfSupervisedForward(c_.depth, c_.pose, inputs, batch, c_.frame_ids, loss_options_, format_, stereo_warmup);
+      losses.losses[family] = out.loss.total.item<double>();
+      losses.photometric[family] = MeanMinReprojection(out.loss);
+      if (c_.config.probe_depth_error) {
+        ASSIGN_OR_RETURN(losses.abs_rel[family], adv::BatchAbsRel(out.disparities[0], batch.depth_gt));
+      }
+      restore();
+    }
+    return losses;
+  }
+
+  // The photometric part of a loss: the per-pixel minimum's mean, averaged over the scales.
+  static double MeanMinReprojection(const loss::LossOutput& loss) {
+    double sum = 0;
+    for (const auto& s : loss.scales) sum += s.min_reprojection.item<double>();
+    return loss.scales.empty() ? 0.0 : sum / static_cast<double>(loss.scales.size());
+  }
+
+  // The mean over pixels of the minimum identity error of the batch's clean sources against
+  // its clean target: with auto-masking, the most the photometric term can reach.
+  double IdentityCeiling(const Batch& batch) const {
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> sources;
+    for (size_t i = 1; i < c_.frame_ids.size(); ++i) sources.push_back(batch.frames.select(1, static_cast<int64_t>(i)));
+    const auto identity = loss::IdentityErrors(loss::PhotometricTarget(batch.frames.select(1, 0)), sources);
+    return std::get<0>(identity.min(1)).mean().item<double>();
   }
 
   // The perturbed network inputs (B, F, 3, H, W); see step 2 above. *from_current: samples
@@ -368,6 +451,7 @@ class AdversarialMode : public TrainingMode {
   torch::optim::Adam generator_adam_;
   adv::GeneratorHistory history_;
   adv::CosineHistogram cosines_;
+  std::vector<std::string> probe_families_;  // "white" first (validated by the config)
   int64_t step_ = 0;
 };
 

@@ -13,6 +13,7 @@
 
 #include "core/io/file.h"
 #include "trainer/adversarial/perturbation.h"
+#include "trainer/adversarial/probe_noise.h"
 #include "trainer/data/samples.h"
 
 namespace scat::train {
@@ -119,6 +120,8 @@ const std::vector<Binding>& Bindings() {
       Bind("scat.generator_channels", &TrainConfig::generator_channels, "hidden width of the generator's 1x1 convolutions"),
       Bind("scat.generator_lr", &TrainConfig::generator_lr, "Adam learning rate of the generator (gradient ascent)"),
       Bind("scat.random_probe_every_steps", &TrainConfig::random_probe_every_steps, "every N steps, also the adversarial loss under white noise of norm epsilon (log: loss_random, adv_over_random); 0 = off"),
+      Bind("scat.probe_depth_error", &TrainConfig::probe_depth_error, "the probe also logs the median-scaled abs_rel of the depth under each family, the generator and clean inputs against the data's depth ground truth (TinyCity); loads that ground truth"),
+      Bind("scat.probe_noise", &TrainConfig::probe_noise, "noise families the probe also measures, comma-separated: white grey shift low8 low32 gradient (log: probe_<family>_over_random)"),
       Bind("output.dir", &TrainConfig::output_dir, "run folder: last.ckpt, best.ckpt, log.jsonl, loss.png, config.yaml"),
       Bind("output.checkpoint_every_steps", &TrainConfig::checkpoint_every_steps, "also write last.ckpt every this many steps; 0 = at epoch ends only"),
       Bind("output.checkpoint_min_interval_s", &TrainConfig::checkpoint_min_interval_s, "skip an epoch-end last.ckpt written less than this many seconds after the previous one (small data sets end an epoch every few steps); 0 = at every epoch end"),
@@ -320,6 +323,12 @@ Status ValidateConfig(const TrainConfig& c) {
   }
   if (!(c.history_fraction >= 0 && c.history_fraction < 1)) return bad("scat.history_fraction must be in [0, 1)");
   if (c.random_probe_every_steps < 0) return bad("scat.random_probe_every_steps must be >= 0");
+  if (c.probe_depth_error && (c.random_probe_every_steps == 0 || (c.mode != "ada" && c.mode != "scat"))) {
+    return bad("scat.probe_depth_error needs scat.random_probe_every_steps > 0 in mode ada or scat");
+  }
+  if (auto families = adversarial::ParseProbeNoise(c.probe_noise); !families.ok()) {
+    return bad("scat.probe_noise: " + families.status().message());
+  }
   if (!(c.adversarial_weight >= 0) || !(c.generator_lr > 0) || c.generator_channels < 1) {
     return bad("scat.adversarial_weight must be >= 0, scat.generator_lr > 0, scat.generator_channels >= 1");
   }

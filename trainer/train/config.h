@@ -110,6 +110,8 @@ struct TrainConfig {
   int generator_channels = 20;
   double generator_lr = 1e-4;
   int64_t random_probe_every_steps = 0;  // 0 = off; else L_adv against white noise of norm ε every N steps
+  std::string probe_noise = "white";     // noise families the probe measures (probe_noise.h); white always
+  bool probe_depth_error = false;        // the probe also logs each family's abs_rel (needs depth ground truth)
 
   // output.*
   std::string output_dir = "runs/train";

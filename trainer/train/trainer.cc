@@ -239,7 +239,7 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   dopt.augment_options.blur_sigma_max = config.blur_sigma_max;
   dopt.augment_options.noise_prob = config.noise_prob;
   dopt.augment_options.noise_std_max = config.noise_std_max;
-  dopt.load_depth_gt = config.mode == "supervised";
+  dopt.load_depth_gt = config.mode == "supervised" || config.probe_depth_error;
   dopt.load_poses = config.mode == "supervised" && config.pose_weight > 0;  // not for data.aux_root alone
   dopt.frame_cache_bytes = static_cast<size_t>(config.frame_cache_mb) << 20;
   if (config.mode == "da") {

@@ -54,18 +54,20 @@ class AdversarialModeTest : public ::testing::Test {
     return c;
   }
 
-  static StatusOr<MonoDataset> Dataset(InputCorruption corruption = {}, std::vector<int> ids = DefaultFrameIds()) {
+  static StatusOr<MonoDataset> Dataset(InputCorruption corruption = {}, std::vector<int> ids = DefaultFrameIds(),
+                                       bool depth_gt = false) {
     ASSIGN_OR_RETURN(auto entries, kitti::ReadSplitFile(*dir_ / "train.txt"));
     ASSIGN_OR_RETURN(auto samples, KittiSamples(*dir_ / "data", entries, ids));
     DatasetOptions o;
     o.width = 64;
     o.height = 64;
     o.corruption = std::move(corruption);
+    o.load_depth_gt = depth_gt;
     return MonoDataset(std::move(samples), o);
   }
 
-  static Batch MakeBatch(size_t first, std::vector<int> ids = DefaultFrameIds()) {
-    auto ds = Dataset({}, ids);
+  static Batch MakeBatch(size_t first, std::vector<int> ids = DefaultFrameIds(), bool depth_gt = false) {
+    auto ds = Dataset({}, ids, depth_gt);
     EXPECT_TRUE(ds.ok()) << ds.status();
     auto a = ds->Get(first, 0), b = ds->Get(first + 1, 0);
     EXPECT_TRUE(a.ok() && b.ok());
@@ -149,34 +151,63 @@ TEST_F(AdversarialModeTest, GeneratorAscendsTheAdversarialLossWithTheNetworksFro
 }
 
 // scat.random_probe_every_steps: the probe's steps log the adversarial loss under white noise
-// of norm ε beside the generator's, and leave the networks exactly as a step without the probe
-// does (no gradient from it, batch-norm statistics put back).
-TEST_F(AdversarialModeTest, RandomNoiseProbeLogsTheRatioAndChangesNothing) {
+// of norm ε beside the generator's (and, with scat.probe_noise, under the other reference
+// families), and leave the networks exactly as a step without the probe does (no gradient
+// from it, batch-norm statistics put back).
+TEST_F(AdversarialModeTest, NoiseProbeLogsTheRatiosAndChangesNothing) {
   TrainConfig c = Config("scat");
-  std::map<std::string, torch::Tensor> depth_after[2];
-  for (int probe : {0, 1}) {
-    c.random_probe_every_steps = probe;
+  const std::vector<std::string> others = {"grey", "shift", "low8", "low32", "gradient"};
+  std::map<std::string, torch::Tensor> depth_after[3];
+  for (int run : {0, 1, 2}) {
+    c.random_probe_every_steps = run == 0 ? 0 : 1;
+    c.probe_noise = run == 2 ? "grey,shift,low8,low32,gradient" : "white";
+    c.probe_depth_error = run == 2;
     Nets nets = MakeNets(c);
     auto mode = MakeMode(c, nets);
     ASSERT_NE(mode, nullptr);
     torch::manual_seed(21);
-    auto stats = mode->Step(MakeBatch(0));
+    auto stats = mode->Step(MakeBatch(0, DefaultFrameIds(), run == 2));
     ASSERT_TRUE(stats.ok()) << stats.status();
-    if (probe) {
+    if (run > 0) {
       ASSERT_TRUE(stats->extra.count("loss_random"));
       const double random = stats->extra["loss_random"];
       EXPECT_GT(random, 0);
       EXPECT_NEAR(stats->extra["adv_over_random"], stats->extra["loss_adv"] / random, 1e-12);
+      EXPECT_NEAR(stats->extra["random_over_clean"], random / stats->extra["loss_clean"], 1e-12);
       // A fresh generator's δ is nearly white noise of the same norm: the two losses agree
       // to a few per cent.
       EXPECT_NEAR(stats->extra["adv_over_random"], 1.0, 0.05);
+      for (const auto& f : others) EXPECT_EQ(stats->extra.count("probe_" + f + "_over_random"), run == 2 ? 1u : 0u) << f;
     } else {
       EXPECT_FALSE(stats->extra.count("loss_random"));
     }
-    for (const auto& [n, t] : Snapshot(*nets.depth)) depth_after[probe][n] = t;
+    if (run == 2) {
+      // The loss gradient's direction is harder than chance at the same norm (the reference
+      // the generator would have to approach); a fresh network barely depends on its input,
+      // so every family's loss stays within a per cent of white noise's (1.0015 and
+      // 0.997-0.999 here).
+      EXPECT_GT(stats->extra["probe_gradient_over_random"], 1.0);
+      for (const auto& f : others) EXPECT_NEAR(stats->extra["probe_" + f + "_over_random"], 1.0, 0.01) << f;
+      // With auto-masking the photometric term can never exceed the identity errors' minimum
+      // (up to the 1e-5 identity noise), clean or under noise.
+      ASSERT_EQ(stats->extra.count("probe_identity_ceiling"), 1u);
+      EXPECT_GT(stats->extra["probe_clean_photometric"], 0.0);
+      EXPECT_LE(stats->extra["probe_clean_photometric"], stats->extra["probe_identity_ceiling"] + 1e-4);
+      EXPECT_LE(stats->extra["probe_white_photometric"], stats->extra["probe_identity_ceiling"] + 1e-4);
+      // scat.probe_depth_error: an abs_rel for the clean inputs, the generator and every
+      // family, each a plausible error of an untrained network (not 0, not beyond 1).
+      for (const std::string f : {"clean", "generator", "white", "grey", "shift", "low8", "low32", "gradient"}) {
+        ASSERT_EQ(stats->extra.count("probe_" + f + "_abs_rel"), 1u) << f;
+        EXPECT_GT(stats->extra["probe_" + f + "_abs_rel"], 0.01) << f;
+        EXPECT_LT(stats->extra["probe_" + f + "_abs_rel"], 1.0) << f;
+      }
+    }
+    for (const auto& [n, t] : Snapshot(*nets.depth)) depth_after[run][n] = t;
   }
-  ASSERT_EQ(depth_after[0].size(), depth_after[1].size());
-  for (const auto& [n, t] : depth_after[0]) EXPECT_TRUE(torch::equal(t, depth_after[1][n])) << n;
+  for (int run : {1, 2}) {
+    ASSERT_EQ(depth_after[0].size(), depth_after[run].size());
+    for (const auto& [n, t] : depth_after[0]) EXPECT_TRUE(torch::equal(t, depth_after[run][n])) << run << " " << n;
+  }
 }
 
 // train.freeze_depth_steps in scat: those steps run the clean branch only and move only the

@@ -80,6 +80,22 @@ TEST(TrainConfigTest, ErrorsNameTheKeyAndTheValue) {
   TrainConfig mode;
   mode.mode = "magic";
   EXPECT_EQ(ValidateConfig(mode).code(), StatusCode::kInvalidArgument);
+  // The probe's noise families and its depth error.
+  TrainConfig probe;
+  probe.mode = "scat";
+  probe.probe_noise = "low8,pink";
+  auto pink = ValidateConfig(probe);
+  EXPECT_EQ(pink.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(pink.message(), "scat.probe_noise: unknown probe noise 'pink' (white, grey, shift, low8, low32, gradient)");
+  probe.probe_noise = "low8,gradient";
+  EXPECT_TRUE(ValidateConfig(probe).ok());
+  probe.probe_depth_error = true;
+  auto no_probe = ValidateConfig(probe);
+  EXPECT_EQ(no_probe.message(), "scat.probe_depth_error needs scat.random_probe_every_steps > 0 in mode ada or scat");
+  probe.random_probe_every_steps = 5;
+  EXPECT_TRUE(ValidateConfig(probe).ok());
+  probe.mode = "baseline";
+  EXPECT_EQ(ValidateConfig(probe).code(), StatusCode::kInvalidArgument);
 }
 
 TEST(TrainConfigTest, JsonAndYamlRoundTrips) {

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# scatdepth against eager PyTorch in the same run (issue "Speed against what a user would pick
+# instead"): the depth forward (640x192, batch 1) and the baseline training step (batch 4 at
+# each size), ours (bench-depth-forward's fast path and plain module, bench-train-step) and
+# the Python twin (bench/python/monodepth2_twin.py, Debian's python3-torch), alternated
+# ROUNDS times so that both see the same machine, with the same thread count. Prints each
+# round and the ratio of the medians: forward ms ours / twin (< 1: we are faster) and training
+# images/s ours / twin (> 1: we are faster).
+#
+#   bench/compare_pytorch.sh                      # ROUNDS=3 THREADS=2 SIZES="320x96 640x192"
+#   ROUNDS=5 SIZES=320x96 bench/compare_pytorch.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${BIN:-build/bin}
+ROUNDS=${ROUNDS:-3}
+THREADS=${THREADS:-2}
+SIZES=${SIZES:-"320x96 640x192"}
+ITERS=${ITERS:-10}
+STEPS=${STEPS:-6}
+PY=${PY:-/usr/bin/python3}
+TWIN=bench/python/monodepth2_twin.py
+"$PY" -c "import torch" 2>/dev/null || { echo "compare_pytorch.sh: $PY has no torch (apt-get install python3-torch)" >&2; exit 77; }
+for b in bench-depth-forward bench-train-step; do
+  [ -x "$BIN/$b" ] || { echo "compare_pytorch.sh: build $BIN/$b first" >&2; exit 2; }
+done
+OUT=$(mktemp)
+trap 'rm -f "$OUT"' EXIT
+
+for r in $(seq "$ROUNDS"); do
+  line=$("$BIN/bench-depth-forward" --threads "$THREADS" --iters "$ITERS" --batches 1 | awk '$1 == "1" {print $2, $3}')
+  read -r plain fast <<< "$line"
+  twin=$("$PY" "$TWIN" forward --width 640 --height 192 --batch 1 --iters "$ITERS" --threads "$THREADS" |
+    "$PY" -c "import json,sys; print(json.load(sys.stdin)['ms_per_frame'])")
+  echo "forward $r ours_fast_ms $fast ours_plain_ms $plain twin_ms $twin" | tee -a "$OUT"
+  for size in $SIZES; do
+    w=${size%x*}; h=${size#*x}
+    ours=$("$BIN/bench-train-step" --sizes "$size" --modes baseline --layouts nchw --batch 4 --steps "$STEPS" \
+      --threads "$THREADS" | awk -v s="$size" '$1 == s && $3 == "baseline" {print $4}')
+    twin=$("$PY" "$TWIN" train --width "$w" --height "$h" --batch 4 --steps "$STEPS" --threads "$THREADS" |
+      "$PY" -c "import json,sys; print(json.load(sys.stdin)['images_per_s'])")
+    echo "train_$size $r ours_img_s $ours twin_img_s $twin" | tee -a "$OUT"
+  done
+done
+
+"$PY" - "$OUT" "$ROUNDS" "$THREADS" <<'PY'
+import statistics, sys
+path, rounds, threads = sys.argv[1:4]
+rows = {}
+for line in open(path):
+    f = line.split()
+    rows.setdefault(f[0], []).append({f[i]: float(f[i + 1]) for i in range(2, len(f), 2)})
+print(f"\nmedians of {rounds} alternated rounds, {threads} threads, same machine, same run:")
+fw = rows.get("forward", [])
+if fw:
+    med = {k: statistics.median(r[k] for r in fw) for k in fw[0]}
+    print(f"  forward 640x192 batch 1: ours {med['ours_fast_ms']:.1f} ms (plain module {med['ours_plain_ms']:.1f}), "
+          f"PyTorch twin {med['twin_ms']:.1f} ms: ratio {med['ours_fast_ms'] / med['twin_ms']:.3f} "
+          f"(plain {med['ours_plain_ms'] / med['twin_ms']:.3f}; target <= 0.5)")
+for k, v in rows.items():
+    if not k.startswith("train_"): continue
+    ours = statistics.median(r["ours_img_s"] for r in v)
+    twin = statistics.median(r["twin_img_s"] for r in v)
+    print(f"  train {k[6:]} batch 4 baseline: ours {ours:.2f} img/s, PyTorch twin {twin:.2f} img/s: "
+          f"ratio {ours / twin:.2f} (target >= 2)")
+PY
