@@ -15,6 +15,7 @@
 
 #include "core/model/depth_net.h"
 #include "core/model/inference_depth_net.h"
+#include "core/model/precision.h"
 #include "core/util/allocator.h"
 
 using namespace scat;
@@ -107,5 +108,28 @@ int main(int argc, char** argv) {
                 err);
   }
   std::printf("\ntargets: ratio <= 0.35, >= 50%% of peak, max rel err <= 1e-4\n");
+  // bfloat16 (where the CPU has it natively): the fast path in bf16 against the fp32 fast
+  // path, both timed here; the error is the disparity's and the depth's (1/disp) against fp32.
+  if (!CpuHasNativeBf16()) {
+    std::printf("\nbf16: this CPU has no native bfloat16 (avx512_bf16 / amx_bf16): skipped\n");
+    return 0;
+  }
+  InferenceDepthNet bf16(net, false, Precision::kBFloat16);
+  std::printf("\n%-6s %12s %12s %10s %12s %14s\n", "batch", "fp32 ms/fr", "bf16 ms/fr", "bf16/fp32", "max disp err",
+              "mean depth err");
+  for (int b : batches) {
+    auto x = torch::rand({b, 3, arch.height, arch.width});
+    auto ref = fast.forward(x)[0];
+    auto got = bf16.forward(x)[0];
+    const double disp_err = (got - ref).abs().max().item<double>();
+    const double depth_err = ((1.0 / got - 1.0 / ref).abs() * ref).mean().item<double>();  // |Δ(1/d)| / (1/d)
+    double f32 = 0, b16 = 0;
+    for (int round = 0; round < 2; ++round) {  // alternated, the second round reported
+      f32 = MedianMs(iters, [&] { fast.forward(x); }) / b;
+      b16 = MedianMs(iters, [&] { bf16.forward(x); }) / b;
+    }
+    std::printf("%-6d %12.1f %12.1f %10.3f %12.2e %14.2e\n", b, f32, b16, b16 / f32, disp_err, depth_err);
+  }
+  std::printf("target (issue 21): bf16 <= 0.25x the PyTorch twin's fp32 time (bench/compare_pytorch.sh)\n");
   return 0;
 }

@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
                       ->capture_default_str();
   app.add_option("--config", config, "YAML configuration file (flags override it)");
   auto* o_device = app.add_option("--device", flags.estimator.device, "cpu or cuda[:N]")->capture_default_str();
+  auto* o_precision = app.add_option("--precision", flags.estimator.precision,
+                                     "fp32, bf16 (CPUs with native bfloat16) or auto (bf16 where the CPU has it)")
+                          ->capture_default_str();
   auto* o_batch = app.add_option("--max-batch-size", flags.batching.max_batch_size, "frames per forward pass")
                       ->capture_default_str();
   auto* o_delay = app.add_option("--max-queue-delay-us", flags.batching.max_queue_delay_us,
@@ -98,6 +101,7 @@ int main(int argc, char** argv) {
   if (given(o_mhost)) options.metrics_host = flags.metrics_host;
   if (given(o_mport)) options.metrics_port = flags.metrics_port;
   if (given(o_device)) options.estimator.device = flags.estimator.device;
+  if (given(o_precision)) options.estimator.precision = flags.estimator.precision;
   if (given(o_batch)) options.batching.max_batch_size = flags.batching.max_batch_size;
   if (given(o_delay)) options.batching.max_queue_delay_us = flags.batching.max_queue_delay_us;
   if (given(o_queue)) options.batching.max_queue_size = flags.batching.max_queue_size;

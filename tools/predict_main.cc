@@ -46,7 +46,7 @@ Status PredictOne(const DepthEstimator& est, const fs::path& in, const fs::path&
 int main(int argc, char** argv) {
   scat::ConfigureAllocator();
   CLI::App app{"scat-predict: depth maps from a scatdepth model"};
-  std::string model, input, output, device = "cpu";
+  std::string model, input, output, device = "cpu", precision = "fp32";
   std::vector<std::string> formats = {"npy", "png16", "color"};
   int threads = 0;
   app.add_option("--model", model, "model checkpoint (.ckpt)")->required();
@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"npy", "png16", "color"}))
       ->capture_default_str();
   app.add_option("--device", device, "cpu, cuda or cuda:N")->capture_default_str();
+  app.add_option("--precision", precision, "fp32, bf16 (CPUs with native bfloat16) or auto")->capture_default_str();
   app.add_option("--threads", threads, "intra-op threads (0 = OMP_NUM_THREADS or every core)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   ConfigureTorchThreads(threads);
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
 
   DepthEstimatorOptions opts;
   opts.device = device;
+  opts.precision = precision;
   auto est = DepthEstimator::Create(model, opts);
   if (!est.ok()) {
     spdlog::error("cannot load model: {}", est.status().ToString());

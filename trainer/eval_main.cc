@@ -3,7 +3,7 @@
 //
 //   scat-eval (--model M.ckpt | --baseline median) --data DIR --split FILE --gt velodyne|annotated
 //             [--report FILE.md] [--json FILE.json] [--store] [--no-median-scaling]
-//             [--device cpu] [--batch N]
+//             [--device cpu] [--precision fp32|bf16|auto] [--batch N]
 //             [--max-images N] [--corruptions all|LIST [--severities LIST] [--kittic DIR]
 //              [--ce-reference REPORT.json] [--chart FILE.png]]
 //
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   scat::ConfigureAllocator();
   spdlog::set_default_logger(spdlog::stderr_color_mt("scat-eval"));
   CLI::App app{"scat-eval: Eigen-protocol depth evaluation and KITTI-C robustness metrics"};
-  std::string model, baseline, data, split, gt_name, report, json_path, device = "cpu";
+  std::string model, baseline, data, split, gt_name, report, json_path, device = "cpu", precision = "fp32";
   std::string corruptions, severities = "1-5", kittic, ce_reference, chart, frost_dir;
   int batch = 8, max_images = 0, threads = 0;
   uint32_t seed = 42;
@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
   app.add_flag("--store", store, "record the results in the checkpoint's metadata (rewritten atomically)")
       ->needs(model_opt);
   app.add_option("--device", device, "cpu, cuda or cuda:N")->capture_default_str();
+  app.add_option("--precision", precision, "fp32, bf16 (CPUs with native bfloat16) or auto")->capture_default_str();
   app.add_option("--batch", batch, "images per forward")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--max-images", max_images, "evaluate at most N entries, evenly spaced (0 = all)")
       ->capture_default_str()
@@ -174,10 +175,14 @@ int main(int argc, char** argv) {
     robust = r;
   }
 
+  if (store && precision != "fp32") {
+    return Fail(kBadArguments, InvalidArgumentError("--store records the model's fp32 numbers; drop --precision " + precision));
+  }
   std::unique_ptr<DepthEstimator> estimator;
   if (!model.empty()) {
     DepthEstimatorOptions eo;
     eo.device = device;
+    eo.precision = precision;
     eo.max_batch = batch;
     auto est = DepthEstimator::Create(model, eo);
     if (!est.ok()) return Fail(kBadArguments, est.status().WithContext("cannot load model"));

@@ -37,8 +37,13 @@ StatusOr<std::unique_ptr<DepthEstimator>> DepthEstimator::Create(const std::stri
                                                                  const DepthEstimatorOptions& options) {
   ASSIGN_OR_RETURN(torch::Device device, ParseDevice(options.device));
   ASSIGN_OR_RETURN(ModelBundle bundle, LoadModel(checkpoint_path, device));
+  ASSIGN_OR_RETURN(const Precision precision, ParsePrecision(options.precision));
   TorchDepthModelOptions mo;
   mo.fast_path = options.fast_path && device.is_cpu();
+  if (precision == Precision::kBFloat16 && !mo.fast_path) {
+    return InvalidArgumentError("precision bf16 runs on the CPU fast path only (fast_path on, device cpu)");
+  }
+  mo.precision = precision;
   std::shared_ptr<const DepthModel> model = MakeTorchDepthModel(std::move(bundle), device, mo);
   return Create(std::move(model), options);
 }

@@ -33,6 +33,11 @@ struct DepthEstimatorOptions {
   std::string device = "cpu";
   // Use the fast inference path (see InferenceDepthNet). Default: true.
   bool fast_path = true;
+  // Arithmetic of the fast path: "fp32", "bf16" (CPUs with native bfloat16 only: AVX-512
+  // BF16 or AMX-BF16, detected at run time) or "auto" (bf16 where the CPU has it).
+  // bf16 changes abs_rel by well under 1 % relative on real frames (tests/core/estimator).
+  // Default: "fp32".
+  std::string precision = "fp32";
   // Images per forward in EstimateBatch. Default: 8.
   int max_batch = 8;
   // Network input size; 0 takes the checkpoint's (the size it was trained at). Default: 0.
@@ -47,7 +52,8 @@ struct DepthResult {
 
 class DepthEstimator {
  public:
-  // Loads a .ckpt. Errors as LoadModel and ParseDevice.
+  // Loads a .ckpt. Errors as LoadModel, ParseDevice and ParsePrecision; INVALID_ARGUMENT for
+  // bf16 without the CPU fast path.
   static StatusOr<std::unique_ptr<DepthEstimator>> Create(const std::string& checkpoint_path,
                                                           const DepthEstimatorOptions& options = {});
   // Uses an existing model (tests, the server's model manager).
@@ -75,6 +81,7 @@ class DepthEstimator {
   int input_width() const { return width_; }
   int input_height() const { return height_; }
   const CheckpointMetadata& metadata() const { return model_->metadata(); }
+  Precision precision() const { return model_->precision(); }
 
  private:
   DepthEstimator(std::shared_ptr<const DepthModel> model, DepthEstimatorOptions options);

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "core/checkpoint/model_checkpoint.h"
+#include "core/model/precision.h"
 #include "core/util/status.h"
 
 namespace scat {
@@ -24,6 +25,8 @@ class DepthModel {
   virtual StatusOr<torch::Tensor> Predict(const torch::Tensor& images) const = 0;
   virtual const CheckpointMetadata& metadata() const = 0;
   virtual torch::Device device() const = 0;
+  // The arithmetic Predict runs in. Default: fp32.
+  virtual Precision precision() const { return Precision::kFloat32; }
   int input_height() const { return metadata().architecture.height; }
   int input_width() const { return metadata().architecture.width; }
 };
@@ -31,6 +34,9 @@ class DepthModel {
 struct TorchDepthModelOptions {
   // Use InferenceDepthNet (folded batch-norm, NHWC). Off runs the plain module. Default: true.
   bool fast_path = true;
+  // The fast path's arithmetic (precision.h); bf16 needs fast_path and a CPU with native
+  // bfloat16 (the caller checks: DepthEstimator::Create). Default: fp32.
+  Precision precision = Precision::kFloat32;
 };
 
 // The real network from a loaded bundle (moved to the bundle's device already).

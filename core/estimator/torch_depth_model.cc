@@ -10,7 +10,7 @@ class TorchDepthModel : public DepthModel {
  public:
   TorchDepthModel(ModelBundle bundle, const torch::Device& device, const TorchDepthModelOptions& options)
       : bundle_(std::move(bundle)), device_(device) {
-    if (options.fast_path) fast_ = std::make_unique<InferenceDepthNet>(bundle_.depth);
+    if (options.fast_path) fast_ = std::make_unique<InferenceDepthNet>(bundle_.depth, false, options.precision);
   }
 
   StatusOr<torch::Tensor> Predict(const torch::Tensor& images) const override {
@@ -25,6 +25,7 @@ class TorchDepthModel : public DepthModel {
   }
   const CheckpointMetadata& metadata() const override { return bundle_.metadata; }
   torch::Device device() const override { return device_; }
+  Precision precision() const override { return fast_ ? fast_->precision() : Precision::kFloat32; }
 
  private:
   ModelBundle bundle_;

@@ -62,8 +62,8 @@ InferenceDepthNet::Conv InferenceDepthNet::Plain(const torch::nn::Conv2d& conv) 
   return c;
 }
 
-InferenceDepthNet::InferenceDepthNet(const DepthNet& net, bool all_scales)
-    : arch_(net->arch()), all_scales_(all_scales) {
+InferenceDepthNet::InferenceDepthNet(const DepthNet& net, bool all_scales, Precision precision)
+    : arch_(net->arch()), all_scales_(all_scales), precision_(precision) {
   const auto& trunk = net->encoder->encoder;
   stem_ = Fold(trunk->conv1, trunk->bn1);
   for (const auto& layer : {trunk->layer1, trunk->layer2, trunk->layer3, trunk->layer4}) {
@@ -93,6 +93,23 @@ InferenceDepthNet::InferenceDepthNet(const DepthNet& net, bool all_scales)
     skip_factor_[i] = dec->skip_factor(i);
   }
   for (int s = 0; s < 4; ++s) dispconv_[s] = Plain(dec->dispconv(s)->conv);
+  if (precision_ == Precision::kBFloat16) {
+    auto to_bf16 = [](Conv& c) {
+      c.weight = c.weight.to(torch::kBFloat16).contiguous(kNHWC);
+      c.bias = c.bias.to(torch::kBFloat16);
+    };
+    to_bf16(stem_);
+    for (auto& layer : layers_) {
+      for (auto& b : layer) {
+        for (auto& c : b.convs) to_bf16(c);
+        if (b.has_downsample) to_bf16(b.downsample);
+      }
+    }
+    for (auto& pair : upconv_) {
+      for (auto& c : pair) to_bf16(c);
+    }
+    for (auto& c : dispconv_) to_bf16(c);
+  }
 }
 
 std::vector<torch::Tensor> InferenceDepthNet::forward(const torch::Tensor& images) const {
@@ -101,6 +118,7 @@ std::vector<torch::Tensor> InferenceDepthNet::forward(const torch::Tensor& image
 
 std::vector<torch::Tensor> InferenceDepthNet::Encode(const torch::Tensor& images) const {
   auto x = ((images - 0.45) / 0.225).contiguous(kNHWC);
+  if (precision_ == Precision::kBFloat16) x = x.to(torch::kBFloat16).contiguous(kNHWC);
   std::vector<torch::Tensor> f;
   f.reserve(5);
   x = stem_(x).relu_();
@@ -131,7 +149,7 @@ std::vector<torch::Tensor> InferenceDepthNet::Decode(const std::vector<torch::Te
     x = torch::elu(upconv_[i][1](ReflectPad1(x)));
     if (i < 4 && (all_scales_ || i == 0)) {
       auto d = dispconv_[i](ReflectPad1(x)).sigmoid_();
-      disp.push_back(d.contiguous());
+      disp.push_back(d.to(torch::kFloat).contiguous());
     }
   }
   if (all_scales_) std::reverse(disp.begin(), disp.end());

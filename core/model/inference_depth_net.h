@@ -10,6 +10,10 @@
 //  - only the requested disparity heads are computed (scale 0 by default).
 // Outputs equal DepthNet::forward within 1e-4 relative (tests/core/model).
 //
+// Precision::kBFloat16 (precision.h) keeps the folded weights, the biases and every
+// activation in bfloat16 (the input is normalised in float32 first, the disparities come back
+// as float32); its error against float32 is measured in tests/core/model and bench.
+//
 // Thread-safety: immutable after construction; forward() may run concurrently.
 #pragma once
 
@@ -18,13 +22,14 @@
 #include <vector>
 
 #include "core/model/depth_net.h"
+#include "core/model/precision.h"
 
 namespace scat {
 
 class InferenceDepthNet {
  public:
   // `net` is read once; later changes to it are not seen. all_scales: compute the four heads.
-  explicit InferenceDepthNet(const DepthNet& net, bool all_scales = false);
+  explicit InferenceDepthNet(const DepthNet& net, bool all_scales = false, Precision precision = Precision::kFloat32);
 
   // images: (B, 3, H, W) RGB in [0, 1], any memory format. Returns disparities at scale 0
   // (and 1..3 when all_scales), NCHW-shaped (B, 1, H/2^s, W/2^s).
@@ -35,6 +40,7 @@ class InferenceDepthNet {
   std::vector<torch::Tensor> Decode(const std::vector<torch::Tensor>& features) const;
 
   const Architecture& arch() const { return arch_; }
+  Precision precision() const { return precision_; }
 
  private:
   struct Conv {
@@ -53,6 +59,7 @@ class InferenceDepthNet {
 
   Architecture arch_;
   bool all_scales_;
+  Precision precision_;
   Conv stem_;
   std::vector<std::vector<Block>> layers_;
   Conv upconv_[5][2];

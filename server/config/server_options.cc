@@ -40,6 +40,7 @@ Status ApplyNode(const YAML::Node& root, ServerOptions* o) {
         {"dir", Set(&o->model_dir)},
         {"device", Set(&o->estimator.device)},
         {"fast_path", Set(&o->estimator.fast_path)},
+        {"precision", Set(&o->estimator.precision)},
         {"warmup_runs", Set(&o->warmup_runs)},
         {"input_width", Set(&o->estimator.input_width)},
         {"input_height", Set(&o->estimator.input_height)},
@@ -90,6 +91,7 @@ Status ApplyNode(const YAML::Node& root, ServerOptions* o) {
 
 Status ServerOptions::Validate() const {
   if (model_path.empty()) return InvalidArgumentError("model path is required (--model or model.path)");
+  if (auto p = ParsePrecision(estimator.precision); !p.ok()) return p.status().WithContext("model.precision");
   if (port < 0 || port > 65535) return InvalidArgumentError("port must be in 0-65535");
   if (metrics_port < -1 || metrics_port > 65535) return InvalidArgumentError("metrics port must be in -1-65535");
   if (max_message_bytes < 1024 || max_message_bytes > (1LL << 31) - 1)

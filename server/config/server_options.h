@@ -3,7 +3,7 @@
 // Precedence: these defaults < the YAML file (--config) < command-line flags. YAML layout
 // (every key optional; an unknown key is an error, so a typo never goes unnoticed):
 //
-//   model:    { path: M.ckpt, dir: models/, device: cpu, fast_path: true, warmup_runs: 2,
+//   model:    { path: M.ckpt, dir: models/, device: cpu, fast_path: true, precision: fp32, warmup_runs: 2,
 //               input_width: 0, input_height: 0, watch_interval_seconds: 0 }
 //   server:   { host: 0.0.0.0, port: 50051, max_message_bytes: 67108864,
 //               max_pixels: 16777216, max_concurrent_streams: 100, stream_window: 4,
@@ -36,7 +36,8 @@ struct ServerOptions {
   std::string model_dir;
   // Forward passes before ready. Default: 2.
   int warmup_runs = 2;
-  // Device, fast path and network size. Default: cpu, fast path on, the checkpoint's size.
+  // Device, fast path, precision (fp32 | bf16 | auto) and network size. Default: cpu, fast
+  // path on, fp32, the checkpoint's size.
   DepthEstimatorOptions estimator;
   // Poll the served checkpoint file (mtime, size, inode) this often and reload it, validated
   // like ReloadModel, when it changed; 0 = no watching. Seconds. Default: 0 (off).

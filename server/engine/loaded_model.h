@@ -16,6 +16,7 @@ struct ModelIdentity {
   std::string model_id;       // checkpoint file name, e.g. "default.ckpt"
   std::string version;        // first 12 hex digits of the weights' SHA-256 ("unknown" when absent)
   std::string training_mode;  // metadata.training_mode
+  std::string precision = "fp32";  // the arithmetic it is served in (fp32, bf16)
 };
 
 struct LoadedModel {
@@ -25,7 +26,8 @@ struct LoadedModel {
   double load_seconds = 0;  // read + validate + warm-up
 };
 
-// Identity of a model read from `path` with `metadata`.
-ModelIdentity IdentityOf(const std::string& path, const CheckpointMetadata& metadata);
+// Identity of a model read from `path` with `metadata`, served in `precision`.
+ModelIdentity IdentityOf(const std::string& path, const CheckpointMetadata& metadata,
+                         Precision precision = Precision::kFloat32);
 
 }  // namespace scat::serve

@@ -62,7 +62,7 @@ StatusOr<ReloadResult> ModelManager::Load(const std::string& path) {
     loaded->estimator = std::move(est).value();
   }
   RETURN_IF_ERROR(WarmUp(*loaded->estimator, options_.warmup_runs).WithContext("refusing " + path));
-  loaded->identity = IdentityOf(path, loaded->estimator->metadata());
+  loaded->identity = IdentityOf(path, loaded->estimator->metadata(), loaded->estimator->precision());
   loaded->load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   ReloadResult r;

@@ -144,7 +144,8 @@ void MetricsReporter::ModelServing(const ModelIdentity& id, double load_seconds)
   std::lock_guard<std::mutex> lock(mu_);
   if (model_info_current_) model_info_.Remove(model_info_current_);
   model_info_current_ = &model_info_.Add(
-      {{"model_id", id.model_id}, {"version", id.version}, {"training_mode", id.training_mode}});
+      {{"model_id", id.model_id}, {"version", id.version}, {"training_mode", id.training_mode},
+       {"precision", id.precision}});
   model_info_current_->Set(1);
   model_load_seconds_.Set(load_seconds);
 }

@@ -248,6 +248,7 @@ grpc::Status DepthServiceImpl::GetModelMetadata(grpc::ServerContext* ctx, const 
     resp->set_project_version(md.project_version);
     resp->set_metadata_json(md.ToJson().dump());
     resp->set_load_seconds(m->load_seconds);
+    resp->set_precision(m->identity.precision);
     return Status::Ok();
   });
 }
