@@ -4,8 +4,9 @@
 # each size), ours (bench-depth-forward's fast path and plain module, bench-train-step) and
 # the Python twin (bench/python/monodepth2_twin.py, Debian's python3-torch), alternated
 # ROUNDS times so that both see the same machine, with the same thread count. Prints each
-# round and the ratio of the medians: forward ms ours / twin (< 1: we are faster) and training
-# images/s ours / twin (> 1: we are faster).
+# round and the ratio of the medians: forward ms ours / twin (< 1: we are faster; with bf16
+# where the CPU has it, ours in bf16 against the twin's fp32) and training images/s ours / twin
+# (> 1: we are faster).
 #
 #   bench/compare_pytorch.sh                      # ROUNDS=3 THREADS=2 SIZES="320x96 640x192"
 #   ROUNDS=5 SIZES=320x96 bench/compare_pytorch.sh
@@ -27,11 +28,17 @@ OUT=$(mktemp)
 trap 'rm -f "$OUT"' EXIT
 
 for r in $(seq "$ROUNDS"); do
-  line=$("$BIN/bench-depth-forward" --threads "$THREADS" --iters "$ITERS" --batches 1 | awk '$1 == "1" {print $2, $3}')
-  read -r plain fast <<< "$line"
+  # The first "1" row is fp32 (plain, fast); the second, where the CPU has bf16, the bf16 row.
+  line=$("$BIN/bench-depth-forward" --threads "$THREADS" --iters "$ITERS" --batches 1 |
+    awk '$1 == "1" {n++; if (n == 1) {p = $2; f = $3} else {b = $3}} END {print p, f, (b == "" ? "none" : b)}')
+  read -r plain fast bf16 <<< "$line"
   twin=$("$PY" "$TWIN" forward --width 640 --height 192 --batch 1 --iters "$ITERS" --threads "$THREADS" |
     "$PY" -c "import json,sys; print(json.load(sys.stdin)['ms_per_frame'])")
-  echo "forward $r ours_fast_ms $fast ours_plain_ms $plain twin_ms $twin" | tee -a "$OUT"
+  if [ "$bf16" = none ]; then
+    echo "forward $r ours_fast_ms $fast ours_plain_ms $plain twin_ms $twin" | tee -a "$OUT"
+  else
+    echo "forward $r ours_fast_ms $fast ours_plain_ms $plain ours_bf16_ms $bf16 twin_ms $twin" | tee -a "$OUT"
+  fi
   for size in $SIZES; do
     w=${size%x*}; h=${size#*x}
     ours=$("$BIN/bench-train-step" --sizes "$size" --modes baseline --layouts nchw --batch 4 --steps "$STEPS" \
@@ -56,6 +63,11 @@ if fw:
     print(f"  forward 640x192 batch 1: ours {med['ours_fast_ms']:.1f} ms (plain module {med['ours_plain_ms']:.1f}), "
           f"PyTorch twin {med['twin_ms']:.1f} ms: ratio {med['ours_fast_ms'] / med['twin_ms']:.3f} "
           f"(plain {med['ours_plain_ms'] / med['twin_ms']:.3f}; target <= 0.5)")
+    if "ours_bf16_ms" in med:
+        print(f"  forward 640x192 batch 1, bf16: ours {med['ours_bf16_ms']:.1f} ms against the twin's fp32: ratio "
+              f"{med['ours_bf16_ms'] / med['twin_ms']:.3f} (target <= 0.25)")
+    else:
+        print("  bf16: this CPU has no native bfloat16; not measured")
 for k, v in rows.items():
     if not k.startswith("train_"): continue
     ours = statistics.median(r["ours_img_s"] for r in v)
