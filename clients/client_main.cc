@@ -83,6 +83,7 @@ int Info(const DepthClient& c) {
   std::printf("architecture: ResNet-%u, kappa %g (%s), input %ux%u, depth %g-%g m, depth_scale %g\n",
               m.num_layers(), m.kappa(), m.kappa_form().c_str(), m.input_width(), m.input_height(), m.min_depth(),
               m.max_depth(), m.depth_scale());
+  std::printf("precision: %s\n", m.precision().c_str());
   std::printf("created_at: %s\nproject_version: %s\nload_seconds: %.3f\nmetadata: %s\n", m.created_at().c_str(),
               m.project_version().c_str(), m.load_seconds(), m.metadata_json().c_str());
   return 0;

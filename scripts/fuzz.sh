@@ -6,13 +6,14 @@
 # (the crashing input is left in out/fuzz/). Needs Debian's clang (scripts/setup.sh does not
 # install it: this is not part of CI, whose replay tests are tests/fuzz/).
 #
-#   scripts/fuzz.sh                 # both targets, 60 s each
+#   scripts/fuzz.sh                 # every target, 60 s each
 #   SECONDS_EACH=600 TARGETS=image_decode scripts/fuzz.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${SECONDS_EACH:-60}
-TARGETS=${TARGETS:-"kitti_text image_decode"}
+TARGETS=${TARGETS:-"kitti_text image_decode checkpoint"}
 OUT=${OUT:-out/fuzz}
+SUPP="$PWD/fuzz/lsan.supp"  # leaks in third-party code, each explained there
 CXX=${CXX:-clang++}
 command -v "$CXX" > /dev/null || { echo "fuzz: $CXX not found (apt-get install clang)"; exit 2; }
 mkdir -p "$OUT"
@@ -22,6 +23,7 @@ sources() {
   case "$1" in
     kitti_text) echo "core/kitti/split.cc core/kitti/calib.cc core/kitti/poses.cc core/util/status.cc core/io/file.cc" ;;
     image_decode) echo "core/io/image.cc core/util/status.cc core/io/file.cc" ;;
+    checkpoint) echo "core/checkpoint/checkpoint.cc core/checkpoint/metadata.cc core/checkpoint/torch_save_reader.cc core/checkpoint/torch_save_writer.cc core/model/architecture.cc core/util/sha256.cc core/util/status.cc core/io/file.cc" ;;
     *) echo "unknown target $1" >&2; exit 2 ;;
   esac
 }
@@ -29,6 +31,7 @@ libs() {
   case "$1" in
     image_decode) echo "-lopencv_imgcodecs -lopencv_imgproc -lopencv_core" ;;
     kitti_text) echo "-ltorch -ltorch_cpu -lc10" ;;  # calib.h reaches core/geometry (LibTorch types)
+    checkpoint) echo "-ltorch -ltorch_cpu -lc10 -lcrypto" ;;
   esac
 }
 
@@ -45,18 +48,21 @@ seed() {  # writes a seed corpus for target $1 into $2 (kept if it exists)
       /usr/bin/python3 -c "import cv2, numpy as np; im=(np.arange(24*40*3)%251).astype(np.uint8).reshape(24,40,3); cv2.imwrite('$2/a.png', im); cv2.imwrite('$2/b.jpg', im)" 2>/dev/null ||
         printf '\x89PNG\r\n\x1a\n' > "$2/header.png"
       ;;
+    checkpoint)  # a real .ckpt's container and a real torch.save zip, small (see tests/fuzz/checkpoint)
+      SCAT_FUZZ_SEED_DIR="$2" build/bin/test_fuzz_checkpoint > /dev/null 2>&1 || printf 'SCATCKPT' > "$2/magic.ckpt"
+      ;;
   esac
 }
 
 for t in $TARGETS; do
   bin="$OUT/${t}_fuzz"
   # shellcheck disable=SC2046
-  "$CXX" $FLAGS "fuzz/${t}_fuzz.cc" $(sources "$t") -o "$bin" $(libs "$t")
+  "$CXX" $FLAGS -DSCAT_VERSION='"fuzz"' "fuzz/${t}_fuzz.cc" $(sources "$t") -o "$bin" $(libs "$t")
   corpus="$OUT/corpus/$t"
   [ -d "$corpus" ] || seed "$t" "$corpus"
   log="$OUT/$t.log"
   set +e
-  (cd "$OUT" && "./${t}_fuzz" -max_total_time="$SECONDS_EACH" -max_len=65536 -rss_limit_mb=2048 -print_final_stats=1 \
+  (cd "$OUT" && LSAN_OPTIONS="suppressions=$SUPP" "./${t}_fuzz" -max_total_time="$SECONDS_EACH" -max_len=65536 -rss_limit_mb=2048 -print_final_stats=1 \
      "corpus/$t" > "$t.log" 2>&1)
   rc=$?
   set -e

@@ -128,12 +128,18 @@ StatusOr<Checkpoint> DecodeCheckpoint(const std::string& bytes) {
       ASSIGN_OR_RETURN(torch::ScalarType dtype, ParseDtype(e.at("dtype").get<std::string>()));
       std::vector<int64_t> shape = e.at("shape").get<std::vector<int64_t>>();
       size_t offset = e.at("offset").get<size_t>(), nbytes = e.at("nbytes").get<size_t>();
+      // The element count is checked for overflow: a shape whose product wraps round to the
+      // stored byte count would otherwise reach torch::empty with a huge shape.
       int64_t numel = 1;
       for (int64_t d : shape) {
         if (d < 0) return DataLossError("checkpoint: negative dimension in '" + name + "'");
-        numel *= d;
+        if (__builtin_mul_overflow(numel, d, &numel))
+          return DataLossError("checkpoint: the shape of '" + name + "' overflows");
       }
-      if (static_cast<size_t>(numel) * torch::elementSize(dtype) != nbytes)
+      uint64_t shape_bytes = 0;
+      if (__builtin_mul_overflow(static_cast<uint64_t>(numel), static_cast<uint64_t>(torch::elementSize(dtype)),
+                                 &shape_bytes) ||
+          shape_bytes != nbytes)
         return DataLossError("checkpoint: size of '" + name + "' does not match its shape");
       if (offset > payload_size || nbytes > payload_size - offset)
         return DataLossError("checkpoint: tensor '" + name + "' lies outside the payload");

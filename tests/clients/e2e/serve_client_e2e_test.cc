@@ -148,6 +148,7 @@ TEST_F(ServeClientE2E, ClientsMetricsAndCleanStop) {
   EXPECT_EQ(info.code, 0) << info.output;
   EXPECT_NE(info.output.find("model: tiny.ckpt"), std::string::npos) << info.output;
   EXPECT_NE(info.output.find("input 128x64"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("precision: fp32"), std::string::npos) << info.output;  // the default
 
   // estimate: png16 and npy at the frame's size.
   const std::string out = tmp_ / "out";

@@ -2,10 +2,12 @@
 #include <torch/torch.h>
 
 #include <filesystem>
+#include <random>
 
 #include "core/checkpoint/checkpoint.h"
 #include "core/checkpoint/model_checkpoint.h"
 #include "core/io/file.h"
+#include "core/util/sha256.h"
 #include "tests/test_util.h"
 
 namespace scat {
@@ -100,6 +102,58 @@ TEST_F(CheckpointRejectionTest, Truncated) {
     EXPECT_EQ(s.code(), StatusCode::kDataLoss) << n << ": " << s;
     EXPECT_NE(s.message().find("truncated"), std::string::npos) << s;
   }
+}
+
+// Truncation at 20 offsets spread over the whole file (the header, the padding, every part
+// of the payload, the trailer) and 100 random single-bit flips anywhere: each file is refused
+// with DATA_LOSS, never loaded (issue "Hardening": nothing a damaged file holds is used).
+TEST_F(CheckpointRejectionTest, TwentyTruncationsAndAHundredBitFlipsAreAllDataLoss) {
+  for (int i = 0; i < 20; ++i) {
+    const size_t n = bytes_.size() * static_cast<size_t>(i) / 20 + static_cast<size_t>(i);  // 0 ... size - size/20 + 19
+    Status s = Load(bytes_.substr(0, std::min(n, bytes_.size() - 1)));
+    EXPECT_EQ(s.code(), i == 0 ? StatusCode::kInvalidArgument : StatusCode::kDataLoss) << "truncated at " << n << ": " << s;
+  }
+  std::mt19937_64 rng(42);
+  for (int i = 0; i < 100; ++i) {
+    std::string b = bytes_;
+    const size_t at = std::uniform_int_distribution<size_t>(0, b.size() - 1)(rng);
+    b[at] = static_cast<char>(b[at] ^ (1 << (rng() % 8)));
+    Status s = Load(b);
+    // A flip in the magic makes it "not a checkpoint", one in the version field an unknown
+    // version; everywhere else the checksum (or the trailer magic) refuses it.
+    if (at < 8) {
+      EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << "flip at " << at << ": " << s;
+    } else if (at < 12) {
+      EXPECT_EQ(s.code(), StatusCode::kUnimplemented) << "flip at " << at << ": " << s;
+    } else {
+      EXPECT_EQ(s.code(), StatusCode::kDataLoss) << "flip at " << at << ": " << s;
+    }
+  }
+}
+
+// A tensor whose shape's product overflows 64 bits (2^32 x 2^32 wraps to 0 = its nbytes) is
+// refused instead of reaching torch::empty (found by reading for the checkpoint fuzz target).
+TEST_F(CheckpointRejectionTest, ShapeProductOverflowIsDataLoss) {
+  const std::string header =
+      R"({"metadata":)" + SmallCheckpoint(false).metadata.ToJson().dump() +
+      R"(,"tensors":[{"name":"depth.x","dtype":"float32","shape":[4294967296,4294967296],"offset":0,"nbytes":0}]})";
+  auto meta = nlohmann::json::parse(header);
+  meta["metadata"]["weights_sha256"] = "";
+  const std::string h = meta.dump();
+  std::string b = "SCATCKPT";
+  auto put = [&b](uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) b.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  };
+  put(1, 4);
+  put(0, 4);
+  put(h.size(), 8);
+  b += h;
+  b.resize((b.size() + 63) / 64 * 64, '\0');
+  b += "SCATSUM1" + Sha256Raw(b);
+  auto c = DecodeCheckpoint(b);
+  ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.status().code(), StatusCode::kDataLoss);
+  EXPECT_EQ(c.status().message(), "checkpoint: the shape of 'depth.x' overflows");
 }
 
 TEST_F(CheckpointRejectionTest, CorruptedByteIsChecksumMismatch) {

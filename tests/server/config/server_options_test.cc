@@ -25,6 +25,7 @@ TEST(ServerOptions, DocumentedDefaults) {
   EXPECT_EQ(o.probe.max_canary_frames, 4);
   EXPECT_TRUE(o.tls_cert_file.empty());
   EXPECT_FALSE(o.tls_require_client_cert);
+  EXPECT_EQ(o.estimator.precision, "fp32");
   EXPECT_EQ(o.Validate().code(), StatusCode::kInvalidArgument);  // no model yet
   o.model_path = "m.ckpt";
   EXPECT_TRUE(o.Validate().ok());
@@ -96,6 +97,20 @@ TEST(ServerOptions, UnknownKeysAndBadValuesAreErrors) {
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(s.message().rfind("config: bad value for 'server.port'", 0), 0u) << s.message();
   EXPECT_EQ(ApplyYamlFile("/nonexistent/serve.yaml", &o).code(), StatusCode::kNotFound);
+}
+
+// model.precision: read from YAML and checked before any model is loaded; bf16 only where
+// the CPU has native bfloat16.
+TEST(ServerOptions, PrecisionIsValidated) {
+  ServerOptions o;
+  ASSERT_TRUE(ApplyYamlText("model: { path: m.ckpt, precision: auto }", &o).ok());
+  EXPECT_EQ(o.estimator.precision, "auto");
+  EXPECT_TRUE(o.Validate().ok());
+  o.estimator.precision = "fp8";
+  EXPECT_EQ(o.Validate().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(o.Validate().message(), "model.precision: precision must be fp32, bf16 or auto, got 'fp8'");
+  o.estimator.precision = "bf16";
+  EXPECT_EQ(o.Validate().code(), CpuHasNativeBf16() ? StatusCode::kOk : StatusCode::kFailedPrecondition);
 }
 
 }  // namespace

@@ -154,7 +154,7 @@ TEST_F(ReloadTest, GoodCheckpointIsSwappedInUnderLoadWithoutAFailedRequest) {
   EXPECT_TRUE(failures.empty()) << failures.front();
   const std::string text = server_->metrics().Text();
   EXPECT_EQ(MetricValue(text, "scat_model_reloads_total{result=\"ok\"}"), 1);
-  EXPECT_EQ(MetricValue(text, "scat_model_info{model_id=\"b.ckpt\",training_mode=\"init\",version=\"" +
+  EXPECT_EQ(MetricValue(text, "scat_model_info{model_id=\"b.ckpt\",precision=\"fp32\",training_mode=\"init\",version=\"" +
                                   resp.current().version() + "\"}"),
             1);
   EXPECT_EQ(text.find("model_id=\"a.ckpt\""), std::string::npos);  // the old model's info series is gone
@@ -189,7 +189,7 @@ TEST(Metrics, CountsAKnownNumberOfRequestsOnTheHttpEndpoint) {
   EXPECT_EQ(MetricValue(body, "scat_inference_duration_seconds_count"), 3);
   EXPECT_EQ(MetricValue(body, "scat_inflight_requests"), 0);
   EXPECT_EQ(MetricValue(body, "scat_queue_depth{priority=\"live\"}"), 0);
-  EXPECT_EQ(MetricValue(body, "scat_model_info{model_id=\"fake.ckpt\",training_mode=\"fake\",version=\"fa4efa4efa4e\"}"),
+  EXPECT_EQ(MetricValue(body, "scat_model_info{model_id=\"fake.ckpt\",precision=\"fp32\",training_mode=\"fake\",version=\"fa4efa4efa4e\"}"),
             1);
   EXPECT_NE(body.find("# TYPE scat_request_duration_seconds histogram"), std::string::npos);
 }
