@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${SECONDS_EACH:-60}
-TARGETS=${TARGETS:-"kitti_text image_decode checkpoint"}
+TARGETS=${TARGETS:-"kitti_text image_decode checkpoint train_config"}
 OUT=${OUT:-out/fuzz}
 SUPP="$PWD/fuzz/lsan.supp"  # leaks in third-party code, each explained there
 CXX=${CXX:-clang++}
@@ -23,6 +23,7 @@ sources() {
   case "$1" in
     kitti_text) echo "core/kitti/split.cc core/kitti/calib.cc core/kitti/poses.cc core/util/status.cc core/io/file.cc" ;;
     image_decode) echo "core/io/image.cc core/util/status.cc core/io/file.cc" ;;
+    train_config) echo "trainer/train/config.cc trainer/adversarial/probe_noise.cc trainer/adversarial/perturbation.cc trainer/data/samples.cc core/util/status.cc core/util/utf8.cc core/io/file.cc core/io/image.cc core/metrics/depth_errors.cc core/kitti/calib.cc core/kitti/layout.cc core/kitti/poses.cc core/kitti/split.cc" ;;
     checkpoint) echo "core/checkpoint/checkpoint.cc core/checkpoint/metadata.cc core/checkpoint/torch_save_reader.cc core/checkpoint/torch_save_writer.cc core/model/architecture.cc core/util/sha256.cc core/util/status.cc core/io/file.cc" ;;
     *) echo "unknown target $1" >&2; exit 2 ;;
   esac
@@ -32,6 +33,7 @@ libs() {
     image_decode) echo "-lopencv_imgcodecs -lopencv_imgproc -lopencv_core" ;;
     kitti_text) echo "-ltorch -ltorch_cpu -lc10" ;;  # calib.h reaches core/geometry (LibTorch types)
     checkpoint) echo "-ltorch -ltorch_cpu -lc10 -lcrypto" ;;
+    train_config) echo "-lyaml-cpp -lfmt -ltorch -ltorch_cpu -lc10 -lopencv_core -lopencv_imgproc -lopencv_imgcodecs" ;;
   esac
 }
 
@@ -47,6 +49,11 @@ seed() {  # writes a seed corpus for target $1 into $2 (kept if it exists)
     image_decode)
       /usr/bin/python3 -c "import cv2, numpy as np; im=(np.arange(24*40*3)%251).astype(np.uint8).reshape(24,40,3); cv2.imwrite('$2/a.png', im); cv2.imwrite('$2/b.jpg', im)" 2>/dev/null ||
         printf '\x89PNG\r\n\x1a\n' > "$2/header.png"
+      ;;
+    train_config)  # the default config as scat-train writes it, a nested and a dotted one
+      printf 'train:\n  mode: scat\n  batch_size: 4\nscat:\n  epsilon: 135\n  probe_noise: low8,gradient\ndata:\n  frame_ids: "0,-1,1,s"\n' > "$2/nested.yaml"
+      printf 'model.width: 320\nmodel.height: 96\naugment.gamma: 0.3\nloss.silog_lambda: 0.85\n' > "$2/dotted.yaml"
+      [ -f runs/train/config.yaml ] && cp runs/train/config.yaml "$2/run.yaml" || true
       ;;
     checkpoint)  # a real .ckpt's container and a real torch.save zip, small (see tests/fuzz/checkpoint)
       SCAT_FUZZ_SEED_DIR="$2" build/bin/test_fuzz_checkpoint > /dev/null 2>&1 || printf 'SCATCKPT' > "$2/magic.ckpt"

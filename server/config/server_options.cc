@@ -117,6 +117,16 @@ Status ServerOptions::Validate() const {
   return Status::Ok();
 }
 
+// ApplyNode with yaml-cpp's exceptions outside the value setters (a key that is itself a
+// map or a sequence, found by fuzzing the trainer's twin of this reader) as errors.
+Status ApplyNodeChecked(const YAML::Node& root, ServerOptions* options) {
+  try {
+    return ApplyNode(root, options);
+  } catch (const YAML::Exception& e) {
+    return InvalidArgumentError(std::string("config: ") + e.what());
+  }
+}
+
 Status ApplyYamlText(const std::string& text, ServerOptions* options) {
   YAML::Node root;
   try {
@@ -124,7 +134,7 @@ Status ApplyYamlText(const std::string& text, ServerOptions* options) {
   } catch (const YAML::Exception& e) {
     return InvalidArgumentError(std::string("config: not valid YAML: ") + e.what());
   }
-  return ApplyNode(root, options);
+  return ApplyNodeChecked(root, options);
 }
 
 Status ApplyYamlFile(const std::string& path, ServerOptions* options) {
@@ -135,7 +145,7 @@ Status ApplyYamlFile(const std::string& path, ServerOptions* options) {
   } catch (const YAML::Exception& e) {
     return InvalidArgumentError("config " + path + ": not valid YAML: " + e.what());
   }
-  return ApplyNode(root, options).WithContext(path);
+  return ApplyNodeChecked(root, options).WithContext(path);
 }
 
 }  // namespace scat::serve

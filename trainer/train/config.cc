@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "core/io/file.h"
+#include "core/util/utf8.h"
 #include "trainer/adversarial/perturbation.h"
 #include "trainer/adversarial/probe_noise.h"
 #include "trainer/data/samples.h"
@@ -219,6 +220,10 @@ Status ParseInto(const Value& v, const std::string& key, const std::string& text
       }
       return Status::Ok();
     default:
+      // Stored in config.yaml and the checkpoint's JSON metadata: it must read back the same.
+      if (!IsPrintableUtf8(text)) {
+        return InvalidArgumentError("option '" + key + "': the value is not printable UTF-8 text");
+      }
       *std::get<std::string*>(v) = text;
       return Status::Ok();
   }
@@ -279,7 +284,11 @@ Status LoadConfigYaml(TrainConfig* config, const std::string& yaml_text) {
     return InvalidArgumentError(std::string("configuration is not valid YAML: ") + e.what());
   }
   if (root.IsNull()) return Status::Ok();
-  return LoadNode(config, root, "");
+  try {
+    return LoadNode(config, root, "");
+  } catch (const YAML::Exception& e) {  // e.g. a key that is itself a map (found by fuzzing)
+    return InvalidArgumentError(std::string("configuration: ") + e.what());
+  }
 }
 
 Status LoadConfigFile(TrainConfig* config, const std::string& path) {

@@ -97,6 +97,11 @@ TEST(ServerOptions, UnknownKeysAndBadValuesAreErrors) {
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(s.message().rfind("config: bad value for 'server.port'", 0), 0u) << s.message();
   EXPECT_EQ(ApplyYamlFile("/nonexistent/serve.yaml", &o).code(), StatusCode::kNotFound);
+  // A key that is itself a map is an error, not an uncaught yaml-cpp exception.
+  s = ApplyYamlText("? {a: 1}\n: 2\n", &o);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s;
+  s = ApplyYamlText("model:\n  ? [x, y]\n  : 3\n", &o);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s;
 }
 
 // model.precision: read from YAML and checked before any model is loaded; bf16 only where

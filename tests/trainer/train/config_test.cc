@@ -80,6 +80,20 @@ TEST(TrainConfigTest, ErrorsNameTheKeyAndTheValue) {
   TrainConfig mode;
   mode.mode = "magic";
   EXPECT_EQ(ValidateConfig(mode).code(), StatusCode::kInvalidArgument);
+  // A string option must read back the same from config.yaml (found by the train_config
+  // fuzz target: a non-UTF-8 value did not survive the YAML round trip).
+  TrainConfig text;
+  auto bytes = ApplyOverride(&text, "train.mode=sc\x99" "at");
+  EXPECT_EQ(bytes.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(bytes.message(), "option 'train.mode': the value is not printable UTF-8 text");
+  EXPECT_EQ(LoadConfigYaml(&text, "output:\n  dir: \"runs/\\x10x\"\n").code(), StatusCode::kInvalidArgument);
+  EXPECT_TRUE(ApplyOverride(&text, "output.dir=runs/d\xc3\xa9j\xc3\xa0").ok());
+  // A key that is a map ("? : :" is a complex key) is an error, not an uncaught yaml-cpp
+  // exception (found by the train_config fuzz target: it terminated scat-train).
+  auto complex_key = LoadConfigYaml(&text, "train:\n ? : :\ns\"\n");
+  EXPECT_EQ(complex_key.code(), StatusCode::kInvalidArgument) << complex_key;
+  auto map_key = LoadConfigYaml(&text, "? {a: 1}\n: 2\n");
+  EXPECT_EQ(map_key.code(), StatusCode::kInvalidArgument) << map_key;
   // The probe's noise families and its depth error.
   TrainConfig probe;
   probe.mode = "scat";
