@@ -21,12 +21,17 @@
 
 namespace scat::fuzz {
 
+// Bytes the decoded tensors hold.
+inline size_t BytesHeld(const NamedTensors& tensors) {
+  size_t held = 0;
+  for (const auto& [name, t] : tensors) held += t.numel() * t.element_size();
+  return held;
+}
+
 inline void CheckCheckpoint(const std::string& bytes) {
   auto ckpt = DecodeCheckpoint(bytes);
   if (!ckpt.ok()) return;
-  size_t held = 0;
-  for (const auto& [name, t] : ckpt->tensors) held += t.numel() * t.element_size();
-  Check(held <= bytes.size(), "checkpoint: tensors hold more bytes than the file");
+  Check(BytesHeld(ckpt->tensors) <= bytes.size(), "checkpoint: tensors hold more bytes than the file");
   auto again = EncodeCheckpoint(*ckpt);
   Check(again.ok(), "checkpoint: a decoded checkpoint encodes");
   auto back = DecodeCheckpoint(*again);
@@ -44,9 +49,7 @@ inline void CheckCheckpoint(const std::string& bytes) {
 inline void CheckTorchSave(const std::string& bytes) {
   auto file = DecodeTorchSave(bytes);
   if (!file.ok()) return;
-  size_t held = 0;
-  for (const auto& [name, t] : file->tensors) held += t.numel() * t.element_size();
-  Check(held <= bytes.size(), "torch.save: tensors hold more bytes than the file");
+  Check(BytesHeld(file->tensors) <= bytes.size(), "torch.save: tensors hold more bytes than the file");
 }
 
 }  // namespace scat::fuzz

@@ -72,6 +72,10 @@ def stat(xs):
     return {"mean": m, "sd": sd, "min": min(xs), "max": max(xs), "n": len(xs)}
 keys = ["adv_over_random", "random_over_clean"] + [k for k in (probe[0].keys() if probe else [])
                                                    if k.startswith("probe_") and k.endswith(("_over_random", "_abs_rel"))]
+keys += ["probe_clean_photometric", "probe_white_photometric", "probe_identity_ceiling"]
+for r in probe:  # how far the clean photometric term is from its auto-masking ceiling
+    if "probe_identity_ceiling" in r: r["ceiling_over_clean"] = r["probe_identity_ceiling"] / r["probe_clean_photometric"]
+keys.append("ceiling_over_clean")
 summary = {"name": name, "overrides": overrides, "steps": rows[-1]["step"] if rows else 0, "probes": len(probe),
            "ratios": {k: stat([r[k] for r in probe if k in r]) for k in keys},
            "ratios_second_half": {k: stat([r[k] for r in probe[len(probe) // 2:] if k in r]) for k in keys}}
@@ -95,28 +99,28 @@ lines = ["# Which noise of norm ε hurts the adversarial loss? Reference familie
          "at the same weights and batch (mean ± sd over the probes, min–max below); the first column is "
          "L_adv(white) / L_clean. Families: probe_noise.h.", "",
          "| run | probes | " + " | ".join(c[1] for c in cols) + " |", "|---|---|" + "---|" * len(cols)]
-for name in sorted(os.listdir(d)):
-    if not name.endswith(".json"): continue
-    s = json.load(open(os.path.join(d, name)))
-    cells = []
-    for k, _ in cols:
-        r = s["ratios"].get(k)
-        cells.append("–" if not r else f"{r['mean']:.4f} ± {r['sd']:.4f}<br>{r['min']:.3f}–{r['max']:.3f}")
-    lines.append(f"| {s['name']} ({s['steps']} steps) | {s['probes']} | " + " | ".join(cells) + " |")
-depth = [("clean", "clean"), ("generator", "generator"), ("white", "white"), ("grey", "grey"), ("shift", "shift"),
-         ("low8", "low8"), ("low32", "low32"), ("gradient", "gradient")]
+runs = [json.load(open(os.path.join(d, n))) for n in sorted(os.listdir(d)) if n.endswith(".json")]
+def cell(s, key, fmt):
+    r = s["ratios"].get(key)
+    return "–" if not r else fmt(r)
+wide = lambda r: f"{r['mean']:.4f} ± {r['sd']:.4f}<br>{r['min']:.3f}–{r['max']:.3f}"
+short = lambda r: f"{r['mean']:.3f} ± {r['sd']:.3f}"
+for s in runs:
+    lines.append(f"| {s['name']} ({s['steps']} steps) | {s['probes']} | " + " | ".join(cell(s, k, wide) for k, _ in cols) + " |")
+depth = ["clean", "generator", "white", "grey", "shift", "low8", "low32", "gradient"]
 lines += ["", "Depth error under the same δ (scat.probe_depth_error): median-scaled abs_rel of the batch's depth "
           "against TinyCity's exact depth (mean ± sd over the probes). The photometric loss and the depth error "
           "need not move together: compare each column's rise over `clean` with the loss ratios above.", "",
-          "| run | " + " | ".join(c[1] for c in depth) + " |", "|---|" + "---|" * len(depth)]
-for name in sorted(os.listdir(d)):
-    if not name.endswith(".json"): continue
-    s = json.load(open(os.path.join(d, name)))
-    cells = []
-    for k, _ in depth:
-        r = s["ratios"].get(f"probe_{k}_abs_rel")
-        cells.append("–" if not r else f"{r['mean']:.3f} ± {r['sd']:.3f}")
-    lines.append(f"| {s['name']} | " + " | ".join(cells) + " |")
+          "| run | " + " | ".join(depth) + " |", "|---|" + "---|" * len(depth)]
+for s in runs:
+    lines.append(f"| {s['name']} | " + " | ".join(cell(s, f"probe_{k}_abs_rel", short) for k in depth) + " |")
+photo = [("probe_clean_photometric", "clean"), ("probe_white_photometric", "white"),
+         ("probe_identity_ceiling", "ceiling"), ("ceiling_over_clean", "ceiling / clean")]
+lines += ["", "The photometric term (mean over scales of the per-pixel minimum) clean and under white noise, and its "
+          "ceiling with auto-masking (the identity errors' minimum, which no δ can push the minimum above).", "",
+          "| run | " + " | ".join(c[1] for c in photo) + " |", "|---|" + "---|" * len(photo)]
+for s in runs:
+    lines.append(f"| {s['name']} | " + " | ".join(cell(s, k, short) for k, _ in photo) + " |")
 tmp = results + ".tmp"
 open(tmp, "w").write("\n".join(lines) + "\n")
 os.replace(tmp, results)
