@@ -74,8 +74,13 @@ int main(int argc, char** argv) {
     if (!config_file.empty()) {
       if (Status s = LoadConfigFile(&config, config_file); !s.ok()) return fail(s, 2);
     }
-    if (!data.empty()) config.data_root = data;
-    if (!output.empty()) config.output_dir = output;
+    // Through SetOption, so that --data and --output get the same checks as --set.
+    if (!data.empty()) {
+      if (Status s = SetOption(&config, "data.root", data); !s.ok()) return fail(s, 2);
+    }
+    if (!output.empty()) {
+      if (Status s = SetOption(&config, "output.dir", output); !s.ok()) return fail(s, 2);
+    }
     for (const auto& o : overrides) {
       if (Status s = ApplyOverride(&config, o); !s.ok()) return fail(s, 2);
     }
