@@ -10,10 +10,9 @@
 // Per size, memory layout and mode: images/s and the share of wall time in data waiting,
 // forward, backward and optimiser; `step_x` is the step's cost relative to the baseline mode
 // at the same size and layout in the same run (issue 6's target for scat: at most 2.5x).
-// The baseline for the layouts is the NCHW layout; the
-// reference Python trainer's numbers on this machine (REFERENCE §6: 2.73 images/s at 320x96,
-// 0.95 at 640x192, batch 4, 2 threads) are printed for the ≥2x target. The machine is shared:
-// CPU seconds are shown next to wall time.
+// The baseline for the layouts is the NCHW layout. Against eager PyTorch, measured in the same
+// run: bench/compare_pytorch.sh (no constant measured elsewhere is printed here). The machine
+// is shared: CPU seconds are shown next to wall time.
 #include <sys/resource.h>
 #include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
@@ -41,7 +40,6 @@ using scat::bench::MinorFaults;
 using scat::bench::Seconds;
 
 namespace {
-double Reference(int w) { return w == 320 ? 2.73 : w == 640 ? 0.95 : 0.0; }
 
 // Inclusive time per (op, input shapes) over every thread, largest first.
 void PrintOpTable(const torch::autograd::profiler::thread_event_lists& lists, int n) {
@@ -108,8 +106,8 @@ int main(int argc, char** argv) {
   }
   std::printf("frame ids %s, ", frame_ids_text.c_str());
   std::printf("threads %d, batch %d, %d timed steps after %d warm-up\n", torch::get_num_threads(), batch, steps, warmup);
-  std::printf("%-8s %-14s %-9s %9s %8s %6s %6s %6s %6s %7s %9s %9s %8s\n", "size", "layout", "mode", "img/s", "cpu_s", "data", "fwd",
-              "bwd", "optim", "step_x", "vs_nchw", "vs_python", "faults");
+  std::printf("%-8s %-14s %-9s %9s %8s %6s %6s %6s %6s %7s %9s %8s\n", "size", "layout", "mode", "img/s", "cpu_s", "data", "fwd",
+              "bwd", "optim", "step_x", "vs_nchw", "faults");
 
   for (const auto& size : sizes) {
     int w = 0, h = 0;
@@ -212,10 +210,10 @@ int main(int argc, char** argv) {
         const bool base = mode_name == "baseline";
         if (layout == "nchw" && base) nchw_rate = rate;
         if (base) baseline_rate = rate;
-        std::printf("%-8s %-14s %-9s %9.2f %8.1f %5.0f%% %5.0f%% %5.0f%% %5.0f%% %7.2f %9.2f %9.2f %8.0f\n", size.c_str(),
+        std::printf("%-8s %-14s %-9s %9.2f %8.1f %5.0f%% %5.0f%% %5.0f%% %5.0f%% %7.2f %9.2f %8.0f\n", size.c_str(),
                     layout.c_str(), mode_name.c_str(), rate, cpu, 100 * wait / wall, 100 * fwd / wall, 100 * bwd / wall,
                     100 * opt / wall, baseline_rate > 0 ? baseline_rate / rate : 0.0,
-                    base && nchw_rate > 0 ? rate / nchw_rate : 0.0, base && Reference(w) > 0 ? rate / Reference(w) : 0.0, faults);
+                    base && nchw_rate > 0 ? rate / nchw_rate : 0.0, faults);
         std::fflush(stdout);
       }
     }
