@@ -91,6 +91,8 @@ def main(argv=None):
     parser.add_argument("--tls-cert", default="", help="PEM client certificate (mutual TLS)")
     parser.add_argument("--tls-key", default="", help="PEM private key of --tls-cert")
     parser.add_argument("--tls-server-name", default="", help="name to check the server's certificate against")
+    parser.add_argument("--lb", choices=["pick_first", "round_robin"], default="pick_first",
+                        help="gRPC load balancing over the addresses --server resolves to")
     sub = parser.add_subparsers(dest="command", required=True)
     e = sub.add_parser("estimate")
     e.add_argument("--input", required=True)
@@ -119,7 +121,8 @@ def main(argv=None):
 
     client = scatdepth_client.DepthClient(args.server, timeout=args.timeout, token=token, tls=args.tls,
                                           tls_ca=pem(args.tls_ca), tls_cert=pem(args.tls_cert),
-                                          tls_key=pem(args.tls_key), tls_server_name=args.tls_server_name)
+                                          tls_key=pem(args.tls_key), tls_server_name=args.tls_server_name,
+                                          load_balancing=args.lb)
     try:
         if args.command == "estimate":
             return _estimate(client, args)

@@ -27,12 +27,20 @@ class DepthClient:
     """One channel to scat-serve. Thread-safe like the gRPC channel beneath it."""
 
     def __init__(self, server="127.0.0.1:50051", timeout=30.0, token="", tls=False, tls_ca=None,
-                 tls_cert=None, tls_key=None, tls_server_name=""):
+                 tls_cert=None, tls_key=None, tls_server_name="", load_balancing="pick_first"):
         """tls_ca / tls_cert / tls_key are PEM bytes (CA of the server's certificate; this
         client's certificate and key for mutual TLS). Any of them, or tls=True, turns TLS on;
-        tls=True alone uses the system's root certificates."""
+        tls=True alone uses the system's root certificates.
+
+        load_balancing: gRPC's own policy over every address the target resolves to
+        ("dns:///scat-serve-grpc:50051" for a headless Service, "ipv4:a:p,b:q"): "pick_first"
+        (gRPC's default: one server) or "round_robin" (calls spread over every ready server,
+        a stopped one routed around). ValueError for another name."""
+        if load_balancing not in ("pick_first", "round_robin"):
+            raise ValueError(f"load_balancing must be pick_first or round_robin, got {load_balancing!r}")
         options = [("grpc.max_receive_message_length", MAX_MESSAGE_BYTES),
-                   ("grpc.max_send_message_length", MAX_MESSAGE_BYTES)]
+                   ("grpc.max_send_message_length", MAX_MESSAGE_BYTES),
+                   ("grpc.lb_policy_name", load_balancing)]
         if tls or tls_ca or tls_cert:
             if tls_server_name:
                 options.append(("grpc.ssl_target_name_override", tls_server_name))

@@ -367,6 +367,24 @@ TEST_F(ServeClientE2E, RoundRobinSpreadsCallsAndRoutesAroundAStoppedServer) {
   EXPECT_EQ(a1 + b1, 10);
   EXPECT_TRUE(a1 == 0 || b1 == 0) << "pick_first used both: " << a1 << " and " << b1;
 
+  // The Python client's --lb round_robin: one channel, a folder of 8 frames, both servers get calls.
+  const std::string stubs = fs::path(bin_).parent_path().string() + "/python";
+  const std::string frames = tmp_ / "rr_frames";
+  fs::create_directories(frames);
+  for (int i = 0; i < 8; ++i) fs::copy_file(frame_, frames + "/f" + std::to_string(i) + ".png");
+  const double a2 = ok_calls(metrics_port_), b2 = ok_calls(second.metrics_port);
+  Outcome py = Shell("PYTHONPATH=clients/python SCAT_PYTHON_STUBS=" + stubs + " /usr/bin/python3 -m scatdepth_client --server " +
+                     both + " --lb round_robin estimate --input " + frames + " --output " + (tmp_ / "rr_out"));
+  ASSERT_EQ(py.code, 0) << py.output;
+  const double a3 = ok_calls(metrics_port_) - a2, b3 = ok_calls(second.metrics_port) - b2;
+  EXPECT_EQ(a3 + b3, 8);
+  EXPECT_GE(a3, 2) << "first server, Python round_robin";
+  EXPECT_GE(b3, 2) << "second server, Python round_robin";
+  Outcome pybad = Shell("PYTHONPATH=clients/python SCAT_PYTHON_STUBS=" + stubs +
+                        " /usr/bin/python3 -m scatdepth_client --server " + server_ + " --lb random health");
+  EXPECT_EQ(pybad.code, 2) << pybad.output;  // argparse: invalid choice
+  EXPECT_NE(pybad.output.find("--lb"), std::string::npos) << pybad.output;
+
   ASSERT_EQ(::kill(second.pid, SIGTERM), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(second.pid, &status, 0), second.pid);
@@ -374,7 +392,7 @@ TEST_F(ServeClientE2E, RoundRobinSpreadsCallsAndRoutesAroundAStoppedServer) {
   Outcome after = Shell(bench + " --lb round_robin --requests 12");
   ASSERT_EQ(after.code, 0) << after.output;
   EXPECT_NE(after.output.find("12 ok"), std::string::npos) << after.output;
-  EXPECT_EQ(ok_calls(metrics_port_) - a - a1, 12);
+  EXPECT_EQ(ok_calls(metrics_port_) - a - a1 - a3, 12);
 
   Outcome bad = Shell(bin_ + "/scat-client health --lb random --server " + server_);
   EXPECT_NE(bad.code, 0);
