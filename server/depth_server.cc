@@ -6,6 +6,7 @@
 #include <grpcpp/server_builder.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -100,6 +101,11 @@ StatusOr<std::unique_ptr<DepthServer>> DepthServer::Create(const ServerOptions& 
   builder.SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes));
   builder.SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes));
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options.max_concurrent_streams);
+  if (options.max_connection_age_seconds > 0) {
+    auto ms = [](double s) { return static_cast<int>(std::min(s * 1000.0, 2147483647.0)); };
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, std::max(1, ms(options.max_connection_age_seconds)));
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS, ms(options.drain_grace_seconds));
+  }
   s->server_ = builder.BuildAndStart();
   if (!s->server_ || s->port_ == 0) return UnavailableError("cannot serve gRPC on " + addr);
   s->SetReady(false);

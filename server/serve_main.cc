@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
                        ->capture_default_str();
   auto* o_msg = app.add_option("--max-message-bytes", flags.max_message_bytes, "largest gRPC message")
                     ->capture_default_str();
+  auto* o_age = app.add_option("--max-connection-age-seconds", flags.max_connection_age_seconds,
+                               "close client connections after this long so clients re-resolve (0 = never)")
+                    ->capture_default_str();
   auto* o_grace = app.add_option("--drain-grace-seconds", flags.drain_grace_seconds,
                                  "time in-flight calls get on SIGTERM")
                       ->capture_default_str();
@@ -110,6 +113,7 @@ int main(int argc, char** argv) {
   if (given(o_pixels)) options.max_pixels = flags.max_pixels;
   if (given(o_msg)) options.max_message_bytes = flags.max_message_bytes;
   if (given(o_grace)) options.drain_grace_seconds = flags.drain_grace_seconds;
+  if (given(o_age)) options.max_connection_age_seconds = flags.max_connection_age_seconds;
   if (given(o_warm)) options.warmup_runs = flags.warmup_runs;
   if (given(o_token)) options.auth_token_file = flags.auth_token_file;
   if (given(o_scope)) options.auth_scope = flags.auth_scope;

@@ -51,6 +51,7 @@ Status ApplyNode(const YAML::Node& root, ServerOptions* o) {
         {"max_message_bytes", Set(&o->max_message_bytes)},
         {"max_pixels", Set(&o->max_pixels)},
         {"max_concurrent_streams", Set(&o->max_concurrent_streams)},
+        {"max_connection_age_seconds", Set(&o->max_connection_age_seconds)},
         {"stream_window", Set(&o->stream_window)},
         {"drain_grace_seconds", Set(&o->drain_grace_seconds)},
         {"drain_delay_seconds", Set(&o->drain_delay_seconds)},
@@ -98,6 +99,8 @@ Status ServerOptions::Validate() const {
     return InvalidArgumentError("max_message_bytes must be in 1 KiB - 2 GiB");
   if (max_pixels < 1) return InvalidArgumentError("max_pixels must be positive");
   if (max_concurrent_streams < 1) return InvalidArgumentError("max_concurrent_streams must be at least 1");
+  if (!(max_connection_age_seconds >= 0 && max_connection_age_seconds <= 86400 * 365))
+    return InvalidArgumentError("max_connection_age_seconds must be in 0 - 1 year (0 = never)");
   if (stream_window < 1) return InvalidArgumentError("stream_window must be at least 1");
   if (drain_grace_seconds < 0 || drain_delay_seconds < 0)
     return InvalidArgumentError("drain times must not be negative");

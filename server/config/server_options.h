@@ -6,7 +6,8 @@
 //   model:    { path: M.ckpt, dir: models/, device: cpu, fast_path: true, precision: fp32, warmup_runs: 2,
 //               input_width: 0, input_height: 0, watch_interval_seconds: 0 }
 //   server:   { host: 0.0.0.0, port: 50051, max_message_bytes: 67108864,
-//               max_pixels: 16777216, max_concurrent_streams: 100, stream_window: 4,
+//               max_pixels: 16777216, max_concurrent_streams: 100, max_connection_age_seconds: 0,
+//               stream_window: 4,
 //               drain_grace_seconds: 30, drain_delay_seconds: 0, torch_threads: 0,
 //               auth_token_file: "", auth_scope: all, tls_cert_file: "", tls_key_file: "",
 //               tls_client_ca_file: "", tls_require_client_cert: false }
@@ -55,6 +56,11 @@ struct ServerOptions {
   int64_t max_pixels = 16LL * 1024 * 1024;
   // HTTP/2 streams per connection. Default: 100.
   int max_concurrent_streams = 100;
+  // Close each client connection after about this long (gRPC's GOAWAY, with
+  // drain_grace_seconds for the calls on it to finish), so that clients re-resolve the name
+  // and find pods added since they connected (docs/deploy.md, scaling out); 0 = never.
+  // Seconds. Default: 0 (off).
+  double max_connection_age_seconds = 0;
   // Frames of one EstimateStream in flight at once; the stream reads no further request
   // until the oldest is answered (flow control). Default: 4.
   int stream_window = 4;

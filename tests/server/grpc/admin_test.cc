@@ -160,6 +160,41 @@ TEST_F(ReloadTest, GoodCheckpointIsSwappedInUnderLoadWithoutAFailedRequest) {
   EXPECT_EQ(text.find("model_id=\"a.ckpt\""), std::string::npos);  // the old model's info series is gone
 }
 
+// server.max_connection_age_seconds: the server closes a client's connection after about that
+// long (GOAWAY), so an idle channel falls back to IDLE and re-resolves on its next call, which
+// succeeds; calls made across several closes all succeed. Without the option the connection
+// stays open. (gRPC adds ±10 % jitter to the age; the checks poll instead of timing it.)
+TEST(ConnectionAge, OldConnectionsAreClosedAndCallsKeepSucceeding) {
+  auto model = std::make_shared<FakeDepthModel>();
+  for (double age : {0.0, 0.3}) {
+    ServerOptions o = TestOptions();
+    o.max_connection_age_seconds = age;
+    o.drain_grace_seconds = 1;
+    auto server = DepthServer::Create(o, FakeLoader(model)).value();
+    ASSERT_TRUE(server->LoadInitialModel().ok());
+    auto channel = Connect(*server);
+    auto stub = pb::DepthService::NewStub(channel);
+    ASSERT_TRUE(Estimate(*stub).ok());
+    ASSERT_EQ(channel->GetState(false), GRPC_CHANNEL_READY);
+    if (age > 0) {
+      EXPECT_TRUE(Eventually([&] { return channel->GetState(false) == GRPC_CHANNEL_IDLE; }))
+          << "the server never closed the connection; state " << channel->GetState(false);
+      for (int i = 0; i < 15; ++i) {  // about 1.5 s: across several connection lifetimes
+        grpc::Status st = Estimate(*stub);
+        EXPECT_TRUE(st.ok()) << "call " << i << ": " << st.error_message();
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+      EXPECT_EQ(channel->GetState(false), GRPC_CHANNEL_READY) << "closed without max_connection_age_seconds";
+    }
+    server->Shutdown();
+  }
+  ServerOptions bad = TestOptions();
+  bad.max_connection_age_seconds = -1;
+  EXPECT_EQ(bad.Validate().message(), "max_connection_age_seconds must be in 0 - 1 year (0 = never)");
+}
+
 using scat::testing::HttpGet;
 
 TEST(Metrics, CountsAKnownNumberOfRequestsOnTheHttpEndpoint) {
