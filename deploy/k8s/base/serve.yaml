@@ -11,6 +11,9 @@ server:
   max_message_bytes: 67108864
   max_pixels: 16777216
   max_concurrent_streams: 100
+  # Close each client connection after 5 minutes (GOAWAY) so that clients balancing over the
+  # headless Service re-resolve and reach pods the HPA added since they connected.
+  max_connection_age_seconds: 300
   stream_window: 4
   # SIGTERM: in-flight calls get this long; terminationGracePeriodSeconds must be longer
   # than the preStop sleep + drain_delay_seconds + this (check_k8s.py checks it).
