@@ -60,18 +60,8 @@ class BaselineMode : public TrainingMode {
   }
 
   void SetLearningRate(double lr) override { train::SetLearningRate(&adam_, lr); }
-  void CollectState(NamedTensors* out) const override {
-    CollectAdamState(adam_, "adam", out);
-    out->emplace_back("baseline.step", torch::tensor(steps_, torch::kLong));
-  }
-  Status LoadState(const NamedTensors& in) override {
-    RETURN_IF_ERROR(LoadAdamState(&adam_, "adam", in));
-    steps_ = 0;  // absent in checkpoints written before the counter existed
-    for (const auto& [n, t] : in) {
-      if (n == "baseline.step") steps_ = t.item<int64_t>();
-    }
-    return Status::Ok();
-  }
+  void CollectState(NamedTensors* out) const override { CollectAdamAndSteps(adam_, "baseline.step", steps_, out); }
+  Status LoadState(const NamedTensors& in) override { return LoadAdamAndSteps(&adam_, "baseline.step", in, &steps_); }
 
  private:
   ModeContext c_;

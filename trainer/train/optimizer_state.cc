@@ -67,4 +67,20 @@ void SetLearningRate(torch::optim::Optimizer* optimizer, double lr) {
   for (auto& g : optimizer->param_groups()) g.options().set_lr(lr);
 }
 
+void CollectAdamAndSteps(const torch::optim::Adam& adam, const std::string& step_name, int64_t steps,
+                         NamedTensors* out) {
+  CollectAdamState(adam, "adam", out);
+  out->emplace_back(step_name, torch::tensor(steps, torch::kLong));
+}
+
+Status LoadAdamAndSteps(torch::optim::Adam* adam, const std::string& step_name, const NamedTensors& in,
+                        int64_t* steps) {
+  RETURN_IF_ERROR(LoadAdamState(adam, "adam", in));
+  *steps = 0;
+  for (const auto& [n, t] : in) {
+    if (n == step_name) *steps = t.item<int64_t>();
+  }
+  return Status::Ok();
+}
+
 }  // namespace scat::train

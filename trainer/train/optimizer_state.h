@@ -22,6 +22,14 @@ void CollectAdamState(const torch::optim::Adam& adam, const std::string& prefix,
 // Parameters without saved moments (an optimiser that had not stepped) are left fresh.
 Status LoadAdamState(torch::optim::Adam* adam, const std::string& prefix, const NamedTensors& in);
 
+// A mode's one optimiser and its step counter: CollectAdamState under "adam" plus
+// `step_name` (an int64 scalar), and back. A checkpoint without `step_name` (written before
+// the counter existed) loads with *steps = 0.
+void CollectAdamAndSteps(const torch::optim::Adam& adam, const std::string& step_name, int64_t steps,
+                         NamedTensors* out);
+Status LoadAdamAndSteps(torch::optim::Adam* adam, const std::string& step_name, const NamedTensors& in,
+                        int64_t* steps);
+
 // Sets the learning rate of every parameter group.
 void SetLearningRate(torch::optim::Optimizer* optimizer, double lr);
 

@@ -91,18 +91,8 @@ class SupervisedMode : public TrainingMode {
   }
 
   void SetLearningRate(double lr) override { train::SetLearningRate(&adam_, lr); }
-  void CollectState(NamedTensors* out) const override {
-    CollectAdamState(adam_, "adam", out);
-    out->emplace_back("supervised.step", torch::tensor(steps_, torch::kLong));
-  }
-  Status LoadState(const NamedTensors& in) override {
-    RETURN_IF_ERROR(LoadAdamState(&adam_, "adam", in));
-    steps_ = 0;  // absent in checkpoints written before the counter existed
-    for (const auto& [n, t] : in) {
-      if (n == "supervised.step") steps_ = t.item<int64_t>();
-    }
-    return Status::Ok();
-  }
+  void CollectState(NamedTensors* out) const override { CollectAdamAndSteps(adam_, "supervised.step", steps_, out); }
+  Status LoadState(const NamedTensors& in) override { return LoadAdamAndSteps(&adam_, "supervised.step", in, &steps_); }
 
  private:
   // Mean over decoder scales of the scale-invariant log loss at full resolution.

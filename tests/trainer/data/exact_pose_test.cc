@@ -10,6 +10,7 @@
 #include "core/kitti/poses.h"
 #include "core/synth/scene.h"
 #include "tests/test_util.h"
+#include "tests/trainer/rendered_drive_test.h"
 #include "tests/trainer/exact_depth_options.h"
 #include "trainer/data/dataset.h"
 #include "trainer/data/samples.h"
@@ -20,24 +21,13 @@ namespace {
 const char* kDrive = "2000_01_01/2000_01_01_drive_0001_sync";
 const std::vector<int> kIds = {0, -1, 1, kStereoFrameId};
 
-class ExactPoseTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    torch::set_num_threads(1);
-    dir_ = new testing::TempDir();
-    auto r = testing::Exec(testing::BinDir() + "/scat-synth --output " + (*dir_ / "data") +
-                           " --sequences 1 --frames 5 --width 192 --height 64 --seed 5 --min-speed 1 --max-speed 1.5"
-                           " --test-fraction 0 --val-fraction 0");
-    ASSERT_EQ(r.code, 0) << r.output;
+class ExactPoseTest : public RenderedDriveTest<ExactPoseTest> {
+ public:
+  static std::string SynthArgs() {
+    return "--sequences 1 --frames 5 --width 192 --height 64 --seed 5 --min-speed 1 --max-speed 1.5 --test-fraction 0"
+           " --val-fraction 0";
   }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static std::string Root() { return *dir_ / "data"; }
-  static testing::TempDir* dir_;
 };
-testing::TempDir* ExactPoseTest::dir_ = nullptr;
 
 // Mean |warped − target| over pixels with depth, warping source `i` (1-based frame slot) with
 // the target's true depth and transform T.

@@ -8,6 +8,7 @@
 #include "core/geometry/warp.h"
 #include "core/synth/scene.h"
 #include "tests/test_util.h"
+#include "tests/trainer/rendered_drive_test.h"
 #include "tests/trainer/exact_depth_options.h"
 #include "trainer/data/dataset.h"
 #include "trainer/data/samples.h"
@@ -19,23 +20,10 @@ namespace {
 const char* kDrive = "2000_01_01/2000_01_01_drive_0001_sync";
 const std::vector<int> kStereoIds = {0, -1, 1, kStereoFrameId};
 
-class StereoFrameTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    torch::set_num_threads(1);
-    dir_ = new testing::TempDir();
-    auto r = testing::Exec(testing::BinDir() + "/scat-synth --output " + (*dir_ / "data") +
-                           " --sequences 1 --frames 4 --width 160 --height 64 --seed 3 --test-fraction 0 --val-fraction 0");
-    ASSERT_EQ(r.code, 0) << r.output;
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
-  static std::string Root() { return *dir_ / "data"; }
-  static testing::TempDir* dir_;
+class StereoFrameTest : public RenderedDriveTest<StereoFrameTest> {
+ public:
+  static std::string SynthArgs() { return "--sequences 1 --frames 4 --width 160 --height 64 --seed 3 --test-fraction 0 --val-fraction 0"; }
 };
-testing::TempDir* StereoFrameTest::dir_ = nullptr;
 
 TEST_F(StereoFrameTest, OtherCameraOfTheSameTimeWithSignedBaseline) {
   auto list = KittiSamples(Root(), {{kDrive, 1, 'l'}, {kDrive, 2, 'r'}}, kStereoIds, 0.25);
