@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${SECONDS_EACH:-60}
-TARGETS=${TARGETS:-"kitti_text image_decode checkpoint train_config"}
+TARGETS=${TARGETS:-"kitti_text image_decode checkpoint train_config npy"}
 OUT=${OUT:-out/fuzz}
 SUPP="$PWD/fuzz/lsan.supp"  # leaks in third-party code, each explained there
 CXX=${CXX:-clang++}
@@ -24,6 +24,7 @@ sources() {
     kitti_text) echo "core/kitti/split.cc core/kitti/calib.cc core/kitti/poses.cc core/util/status.cc core/io/file.cc" ;;
     image_decode) echo "core/io/image.cc core/util/status.cc core/io/file.cc" ;;
     train_config) echo "trainer/train/config.cc trainer/adversarial/probe_noise.cc trainer/adversarial/perturbation.cc trainer/data/samples.cc core/util/status.cc core/util/utf8.cc core/io/file.cc core/io/image.cc core/metrics/depth_errors.cc core/kitti/calib.cc core/kitti/layout.cc core/kitti/poses.cc core/kitti/split.cc" ;;
+    npy) echo "core/io/npy.cc core/util/status.cc core/io/file.cc" ;;
     checkpoint) echo "core/checkpoint/checkpoint.cc core/checkpoint/metadata.cc core/checkpoint/torch_save_reader.cc core/checkpoint/torch_save_writer.cc core/model/architecture.cc core/util/sha256.cc core/util/status.cc core/io/file.cc" ;;
     *) echo "unknown target $1" >&2; exit 2 ;;
   esac
@@ -33,6 +34,7 @@ libs() {
     image_decode) echo "-lopencv_imgcodecs -lopencv_imgproc -lopencv_core" ;;
     kitti_text) echo "-ltorch -ltorch_cpu -lc10" ;;  # calib.h reaches core/geometry (LibTorch types)
     checkpoint) echo "-ltorch -ltorch_cpu -lc10 -lcrypto" ;;
+    npy) echo "-ltorch -ltorch_cpu -lc10" ;;
     train_config) echo "-lyaml-cpp -lfmt -ltorch -ltorch_cpu -lc10 -lopencv_core -lopencv_imgproc -lopencv_imgcodecs" ;;
   esac
 }
@@ -54,6 +56,10 @@ seed() {  # writes a seed corpus for target $1 into $2 (kept if it exists)
       printf 'train:\n  mode: scat\n  batch_size: 4\nscat:\n  epsilon: 135\n  probe_noise: low8,gradient\ndata:\n  frame_ids: "0,-1,1,s"\n' > "$2/nested.yaml"
       printf 'model.width: 320\nmodel.height: 96\naugment.gamma: 0.3\nloss.silog_lambda: 0.85\n' > "$2/dotted.yaml"
       [ -f runs/train/config.yaml ] && cp runs/train/config.yaml "$2/run.yaml" || true
+      ;;
+    npy)  # numpy's own files when numpy is there, else a hand-made one
+      /usr/bin/python3 -c "import numpy as np; np.save('$2/f4.npy', np.arange(12, dtype='<f4').reshape(3, 4)); np.save('$2/u2.npy', np.arange(5, dtype='<u2')); np.save('$2/i8.npy', np.arange(3))" 2>/dev/null ||
+        printf '\x93NUMPY\x01\x00\x76\x00{"descr": "<f4"}' > "$2/header.npy"
       ;;
     checkpoint)  # a real .ckpt's container and a real torch.save zip, small (see tests/fuzz/checkpoint)
       SCAT_FUZZ_SEED_DIR="$2" build/bin/test_fuzz_checkpoint > /dev/null 2>&1 || printf 'SCATCKPT' > "$2/magic.ckpt"

@@ -46,7 +46,7 @@ StatusOr<std::string> EncodeNpy(const torch::Tensor& tensor) {
   out += static_cast<char>(len & 0xff);
   out += static_cast<char>(len >> 8);
   out += header;
-  out.append(static_cast<const char*>(t.data_ptr()), t.numel() * t.element_size());
+  if (t.numel() > 0) out.append(static_cast<const char*>(t.data_ptr()), t.numel() * t.element_size());
   return out;
 }
 
@@ -80,8 +80,12 @@ StatusOr<torch::Tensor> DecodeNpy(const std::string& bytes) {
   std::vector<int64_t> shape;
   std::string dims = m[1];
   std::regex num("[0-9]+");
-  for (auto it = std::sregex_iterator(dims.begin(), dims.end(), num); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(dims.begin(), dims.end(), num); it != std::sregex_iterator(); ++it) {
+    // At most 18 digits: below 2^63, so the conversion cannot overflow (found by reading for
+    // the npy fuzz target: std::stoll threw out_of_range on a longer one).
+    if (it->str().size() > 18) return DataLossError("npy: dimension " + it->str().substr(0, 24) + "... is too large");
     shape.push_back(std::stoll(it->str()));
+  }
   torch::ScalarType type;
   if (descr == "<f4") type = torch::kFloat32;
   else if (descr == "<f8") type = torch::kFloat64;
@@ -92,11 +96,17 @@ StatusOr<torch::Tensor> DecodeNpy(const std::string& bytes) {
   else if (descr == "<i8") type = torch::kInt64;
   else if (descr == "|b1") type = torch::kBool;
   else return InvalidArgumentError("npy: unsupported dtype " + descr);
+  // Overflow-checked: a shape whose product wraps round would pass the size check below.
   int64_t numel = 1;
-  for (int64_t d : shape) numel *= d;
+  for (int64_t d : shape) {
+    if (__builtin_mul_overflow(numel, d, &numel)) return DataLossError("npy: the shape overflows");
+  }
   size_t data_off = offset + header_len;
   size_t elem = descr == "<u2" ? 2 : torch::elementSize(type);
-  if (bytes.size() - data_off < static_cast<size_t>(numel) * elem)
+  uint64_t need = 0;
+  if (__builtin_mul_overflow(static_cast<uint64_t>(numel), static_cast<uint64_t>(elem), &need))
+    return DataLossError("npy: the shape overflows");
+  if (bytes.size() - data_off < need)
     return DataLossError("npy: truncated data (" + std::to_string(bytes.size() - data_off) + " bytes, need " +
                          std::to_string(numel * elem) + ")");
   if (descr == "<u2") {
@@ -107,7 +117,9 @@ StatusOr<torch::Tensor> DecodeNpy(const std::string& bytes) {
     return u16.view(shape);
   }
   auto t = torch::empty(shape, type);
-  std::memcpy(t.data_ptr(), bytes.data() + data_off, numel * elem);
+  // An empty tensor's data pointer is null, which memcpy may not be given even for 0 bytes
+  // (found by the npy fuzz target under UBSan).
+  if (need > 0) std::memcpy(t.data_ptr(), bytes.data() + data_off, need);
   return t;
 }
 
