@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "core/io/file.h"
+#include "core/util/shape_bytes.h"
 #include "core/util/sha256.h"
 
 namespace scat {
@@ -67,7 +68,8 @@ StatusOr<std::string> EncodeCheckpoint(const Checkpoint& ckpt) {
     size_t nbytes = t.numel() * t.element_size();
     index.push_back({{"name", name}, {"dtype", dtype}, {"shape", t.sizes().vec()},
                      {"offset", payload.size()}, {"nbytes", nbytes}});
-    payload.append(static_cast<const char*>(t.data_ptr()), nbytes);
+    // An empty tensor's data pointer is null: nothing to copy (as in npy.cc).
+    if (nbytes > 0) payload.append(static_cast<const char*>(t.data_ptr()), nbytes);
   }
   CheckpointMetadata meta = ckpt.metadata;
   if (meta.created_at.empty()) meta.created_at = UtcTimestamp();
@@ -128,23 +130,16 @@ StatusOr<Checkpoint> DecodeCheckpoint(const std::string& bytes) {
       ASSIGN_OR_RETURN(torch::ScalarType dtype, ParseDtype(e.at("dtype").get<std::string>()));
       std::vector<int64_t> shape = e.at("shape").get<std::vector<int64_t>>();
       size_t offset = e.at("offset").get<size_t>(), nbytes = e.at("nbytes").get<size_t>();
-      // The element count is checked for overflow: a shape whose product wraps round to the
-      // stored byte count would otherwise reach torch::empty with a huge shape.
-      int64_t numel = 1;
       for (int64_t d : shape) {
         if (d < 0) return DataLossError("checkpoint: negative dimension in '" + name + "'");
-        if (__builtin_mul_overflow(numel, d, &numel))
-          return DataLossError("checkpoint: the shape of '" + name + "' overflows");
       }
-      uint64_t shape_bytes = 0;
-      if (__builtin_mul_overflow(static_cast<uint64_t>(numel), static_cast<uint64_t>(torch::elementSize(dtype)),
-                                 &shape_bytes) ||
-          shape_bytes != nbytes)
-        return DataLossError("checkpoint: size of '" + name + "' does not match its shape");
+      const auto shape_bytes = ShapeBytes(shape, torch::elementSize(dtype));
+      if (!shape_bytes) return DataLossError("checkpoint: the shape of '" + name + "' overflows");
+      if (*shape_bytes != nbytes) return DataLossError("checkpoint: size of '" + name + "' does not match its shape");
       if (offset > payload_size || nbytes > payload_size - offset)
         return DataLossError("checkpoint: tensor '" + name + "' lies outside the payload");
       torch::Tensor t = torch::empty(shape, dtype);
-      std::memcpy(t.data_ptr(), bytes.data() + payload_start + offset, nbytes);
+      if (nbytes > 0) std::memcpy(t.data_ptr(), bytes.data() + payload_start + offset, nbytes);
       ckpt.tensors.emplace_back(std::move(name), std::move(t));
     }
   } catch (const json::exception& e) {

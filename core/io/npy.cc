@@ -4,6 +4,7 @@
 #include <regex>
 
 #include "core/io/file.h"
+#include "core/util/shape_bytes.h"
 
 namespace scat {
 
@@ -96,19 +97,15 @@ StatusOr<torch::Tensor> DecodeNpy(const std::string& bytes) {
   else if (descr == "<i8") type = torch::kInt64;
   else if (descr == "|b1") type = torch::kBool;
   else return InvalidArgumentError("npy: unsupported dtype " + descr);
-  // Overflow-checked: a shape whose product wraps round would pass the size check below.
-  int64_t numel = 1;
-  for (int64_t d : shape) {
-    if (__builtin_mul_overflow(numel, d, &numel)) return DataLossError("npy: the shape overflows");
-  }
   size_t data_off = offset + header_len;
   size_t elem = descr == "<u2" ? 2 : torch::elementSize(type);
-  uint64_t need = 0;
-  if (__builtin_mul_overflow(static_cast<uint64_t>(numel), static_cast<uint64_t>(elem), &need))
-    return DataLossError("npy: the shape overflows");
+  const auto shape_bytes = ShapeBytes(shape, elem);
+  if (!shape_bytes) return DataLossError("npy: the shape overflows");
+  const uint64_t need = *shape_bytes;
+  const int64_t numel = static_cast<int64_t>(need / elem);
   if (bytes.size() - data_off < need)
     return DataLossError("npy: truncated data (" + std::to_string(bytes.size() - data_off) + " bytes, need " +
-                         std::to_string(numel * elem) + ")");
+                         std::to_string(need) + ")");
   if (descr == "<u2") {
     auto u16 = torch::empty({numel}, torch::kInt32);
     const auto* src = reinterpret_cast<const unsigned char*>(bytes.data() + data_off);

@@ -79,6 +79,23 @@ TEST(CheckpointTest, LoadedModelComputesTheSameFunction) {
   EXPECT_TRUE(torch::equal(net->forward(x)[0], b->depth->forward(x)[0]));
 }
 
+// Empty tensors (a zero-sized dimension) round-trip: no bytes are copied from or to their null
+// data pointer (the twin of the npy reader's fault, docs/hardening.md).
+TEST(CheckpointTest, EmptyTensorsRoundTrip) {
+  Checkpoint c;
+  c.tensors = {{"a", torch::zeros({0}, torch::kFloat)}, {"b", torch::zeros({3, 0, 2}, torch::kLong)},
+               {"c", torch::arange(4, torch::kFloat)}};
+  auto bytes = EncodeCheckpoint(c);
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  auto back = DecodeCheckpoint(*bytes);
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->tensors.size(), 3u);
+  EXPECT_EQ(back->tensors[0].second.sizes(), (std::vector<int64_t>{0}));
+  EXPECT_EQ(back->tensors[1].second.sizes(), (std::vector<int64_t>{3, 0, 2}));
+  EXPECT_EQ(back->tensors[1].second.scalar_type(), torch::kLong);
+  EXPECT_TRUE(torch::equal(back->tensors[2].second, torch::arange(4, torch::kFloat)));
+}
+
 class CheckpointRejectionTest : public ::testing::Test {
  protected:
   void SetUp() override {
