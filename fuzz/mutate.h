@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -53,6 +55,27 @@ inline std::vector<std::string> Mutants(const std::vector<std::string>& seeds, i
     }
   }
   return out;
+}
+
+// A replay of a fuzz target over Mutants(seeds, count): how many inputs ran, how many the
+// target returned non-zero for (it aborts on a property violation, so that is 0 unless it
+// reports otherwise), and how many `accepted` says still parse or decode (a share strictly
+// between 0 and total shows the mutants reach both the success and the error paths).
+struct ReplayCounts {
+  int total = 0, failed = 0, accepted = 0;
+};
+
+inline ReplayCounts Replay(const std::vector<std::string>& seeds, int count,
+                           const std::function<int(const uint8_t*, size_t)>& target,
+                           const std::function<bool(const std::string&)>& accepted) {
+  ReplayCounts r;
+  for (const auto& input : Mutants(seeds, count)) {
+    r.failed += target(reinterpret_cast<const uint8_t*>(input.data()), input.size()) != 0;
+    r.accepted += accepted(input);
+    ++r.total;
+  }
+  std::printf("%d mutants, %d accepted, %d failed\n", r.total, r.accepted, r.failed);
+  return r;
 }
 
 }  // namespace scat::fuzz

@@ -46,15 +46,12 @@ TEST(CheckpointFuzzReplay, SeedsDecodeAndMutantsKeepTheProperties) {
   auto pth = DecodeTorchSave(seeds[1]);
   ASSERT_TRUE(pth.ok()) << pth.status();
   EXPECT_EQ(pth->tensors.size(), 2u);
-  int decoded = 0, total = 0;
-  for (const auto& input : fuzz::Mutants(seeds, 1500)) {
-    ASSERT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(input.data()), input.size()), 0);
-    decoded += DecodeCheckpoint(input + "SCATSUM1" + Sha256Raw(input)).ok() || DecodeTorchSave(input).ok();
-    ++total;
-  }
-  std::printf("%d mutants, %d still decode\n", total, decoded);
-  EXPECT_EQ(total, 3000);
-  EXPECT_LT(decoded, total);  // the mutants reach the readers' error paths
+  const auto r = fuzz::Replay(seeds, 1500, LLVMFuzzerTestOneInput, [](const std::string& in) {
+    return DecodeCheckpoint(in + "SCATSUM1" + Sha256Raw(in)).ok() || DecodeTorchSave(in).ok();
+  });
+  ASSERT_EQ(r.failed, 0);
+  EXPECT_EQ(r.total, 3000);
+  EXPECT_LT(r.accepted, r.total);  // the mutants reach the readers' error paths
 }
 
 }  // namespace

@@ -24,16 +24,12 @@ TEST(ImageDecodeFuzzReplay, SeedsDecodeAndMutantsKeepTheProperties) {
     EXPECT_EQ(d->cols, 40);
     EXPECT_EQ(d->rows, 24);
   }
-  int decoded = 0, total = 0;
-  for (const auto& input : fuzz::Mutants(seeds, 2000)) {
-    ASSERT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(input.data()), input.size()), 0);
-    decoded += DecodeImage(input).ok();
-    ++total;
-  }
-  std::printf("%d mutants, %d decode\n", total, decoded);
-  EXPECT_EQ(total, 4000);
-  EXPECT_GT(decoded, 0);
-  EXPECT_LT(decoded, total);
+  const auto r =
+      fuzz::Replay(seeds, 2000, LLVMFuzzerTestOneInput, [](const std::string& in) { return DecodeImage(in).ok(); });
+  ASSERT_EQ(r.failed, 0);
+  EXPECT_EQ(r.total, 4000);
+  EXPECT_GT(r.accepted, 0);
+  EXPECT_LT(r.accepted, r.total);
 }
 
 }  // namespace

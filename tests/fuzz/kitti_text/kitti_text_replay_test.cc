@@ -37,16 +37,13 @@ TEST(KittiTextFuzzReplay, SeedsParseAndMutantsKeepTheProperties) {
   ASSERT_TRUE(cam.ok()) << cam.status();
   EXPECT_EQ(cam->cameras.size(), 4u);
   EXPECT_TRUE(ParseVeloToCam(seeds[3]).ok()) << ParseVeloToCam(seeds[3]).status();
-  int parsed = 0, total = 0;
-  for (const auto& input : fuzz::Mutants(seeds, 3000)) {
-    ASSERT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(input.data()), input.size()), 0);
-    parsed += ParseSplit(input).ok() || ParsePoses(input).ok() || ParseCamToCam(input).ok();
-    ++total;
-  }
-  std::printf("%d mutants, %d still parse as something\n", total, parsed);
-  EXPECT_EQ(total, 12000);
-  EXPECT_GT(parsed, 0);          // the mutants reach the parsers' success paths ...
-  EXPECT_LT(parsed, total);      // ... and their error paths
+  const auto r = fuzz::Replay(seeds, 3000, LLVMFuzzerTestOneInput, [](const std::string& in) {
+    return ParseSplit(in).ok() || ParsePoses(in).ok() || ParseCamToCam(in).ok();
+  });
+  ASSERT_EQ(r.failed, 0);
+  EXPECT_EQ(r.total, 12000);
+  EXPECT_GT(r.accepted, 0);        // the mutants reach the parsers' success paths ...
+  EXPECT_LT(r.accepted, r.total);  // ... and their error paths
 }
 
 }  // namespace

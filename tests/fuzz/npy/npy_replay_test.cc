@@ -29,16 +29,11 @@ TEST(NpyFuzzReplay, SeedsDecodeAndMutantsKeepTheProperties) {
     ASSERT_TRUE(b.ok()) << b.status();
     seeds.push_back(*b);
   }
-  int decoded = 0, total = 0;
-  for (const auto& input : fuzz::Mutants(seeds, 1000)) {
-    ASSERT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(input.data()), input.size()), 0);
-    decoded += DecodeNpy(input).ok();
-    ++total;
-  }
-  std::printf("%d mutants, %d still decode\n", total, decoded);
-  EXPECT_EQ(total, 5000);
-  EXPECT_GT(decoded, 0);
-  EXPECT_LT(decoded, total);
+  const auto r = fuzz::Replay(seeds, 1000, LLVMFuzzerTestOneInput, [](const std::string& in) { return DecodeNpy(in).ok(); });
+  ASSERT_EQ(r.failed, 0);
+  EXPECT_EQ(r.total, 5000);
+  EXPECT_GT(r.accepted, 0);
+  EXPECT_LT(r.accepted, r.total);
 }
 
 TEST(NpyFuzzReplay, OverflowingShapesAreDataLoss) {

@@ -24,17 +24,14 @@ TEST(TrainConfigFuzzReplay, SeedsLoadAndMutantsKeepTheProperties) {
     TrainConfig c;
     ASSERT_TRUE(LoadConfigYaml(&c, s).ok()) << s;
   }
-  int loaded = 0, total = 0;
-  for (const auto& input : fuzz::Mutants(seeds, 2000)) {
-    ASSERT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(input.data()), input.size()), 0);
+  const auto r = fuzz::Replay(seeds, 2000, LLVMFuzzerTestOneInput, [](const std::string& in) {
     TrainConfig c;
-    loaded += LoadConfigYaml(&c, input).ok();
-    ++total;
-  }
-  std::printf("%d mutants, %d still load\n", total, loaded);
-  EXPECT_EQ(total, 6000);
-  EXPECT_GT(loaded, 0);
-  EXPECT_LT(loaded, total);
+    return LoadConfigYaml(&c, in).ok();
+  });
+  ASSERT_EQ(r.failed, 0);
+  EXPECT_EQ(r.total, 6000);
+  EXPECT_GT(r.accepted, 0);
+  EXPECT_LT(r.accepted, r.total);
 }
 
 }  // namespace
