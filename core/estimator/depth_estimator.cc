@@ -35,8 +35,8 @@ DepthEstimator::DepthEstimator(std::shared_ptr<const DepthModel> model, DepthEst
 
 StatusOr<std::unique_ptr<DepthEstimator>> DepthEstimator::Create(const std::string& checkpoint_path,
                                                                  const DepthEstimatorOptions& options) {
+  // The options are checked before the file is read.
   ASSIGN_OR_RETURN(torch::Device device, ParseDevice(options.device));
-  ASSIGN_OR_RETURN(ModelBundle bundle, LoadModel(checkpoint_path, device));
   ASSIGN_OR_RETURN(const Precision precision, ParsePrecision(options.precision));
   TorchDepthModelOptions mo;
   mo.fast_path = options.fast_path && device.is_cpu();
@@ -44,6 +44,7 @@ StatusOr<std::unique_ptr<DepthEstimator>> DepthEstimator::Create(const std::stri
     return InvalidArgumentError("precision bf16 runs on the CPU fast path only (fast_path on, device cpu)");
   }
   mo.precision = precision;
+  ASSIGN_OR_RETURN(ModelBundle bundle, LoadModel(checkpoint_path, device));
   std::shared_ptr<const DepthModel> model = MakeTorchDepthModel(std::move(bundle), device, mo);
   return Create(std::move(model), options);
 }

@@ -35,7 +35,7 @@ struct DepthEstimatorOptions {
   bool fast_path = true;
   // Arithmetic of the fast path: "fp32", "bf16" (CPUs with native bfloat16 only: AVX-512
   // BF16 or AMX-BF16, detected at run time) or "auto" (bf16 where the CPU has it).
-  // bf16 changes abs_rel by well under 1 % relative on real frames (tests/core/estimator).
+  // bf16 changes abs_rel by under 1 % relative on real frames (tests/trainer/eval/precision_test.cc).
   // Default: "fp32".
   std::string precision = "fp32";
   // Images per forward in EstimateBatch. Default: 8.

@@ -66,12 +66,6 @@ struct Components {
   bool buffer = false, projection = false, ramp = false;
 };
 
-// The probe's families; the config was validated, "white" alone if it was not.
-std::vector<std::string> ProbeFamiliesOf(const TrainConfig& c) {
-  auto families = adv::ParseProbeNoise(c.probe_noise);
-  return families.ok() ? *families : std::vector<std::string>{"white"};
-}
-
 Components ComponentsOf(const TrainConfig& c) {
   if (c.mode != "scat") return {};
   return {c.buffer, c.projection, c.ramp};
@@ -95,7 +89,7 @@ adv::GradientList Gradients(const std::vector<torch::Tensor>& params) {
 
 class AdversarialMode : public TrainingMode {
  public:
-  explicit AdversarialMode(ModeContext c)
+  AdversarialMode(ModeContext c, std::vector<std::string> probe_families)
       : c_(std::move(c)),
         parts_(ComponentsOf(c_.config)),
         loss_options_(LossOptionsOf(c_.config)),
@@ -106,7 +100,7 @@ class AdversarialMode : public TrainingMode {
         generator_(MakeGenerator(c_.config, c_.device)),
         generator_adam_(generator_->parameters(), torch::optim::AdamOptions(c_.config.generator_lr)),
         history_(c_.config.buffer_size),
-        probe_families_(ProbeFamiliesOf(c_.config)) {
+        probe_families_(std::move(probe_families)) {
     if (c_.config.channels_last) {
       ToChannelsLast(*c_.depth);
       if (c_.pose) ToChannelsLast(*c_.pose);
@@ -138,6 +132,9 @@ class AdversarialMode : public TrainingMode {
       adam_.zero_grad();
       clean.loss.total.backward();
       if (depth_frozen) return PoseWarmUpStep(clean, loss_clean, t1, stats);
+      if (probing && c_.config.probe_depth_error) {  // the clean branch's own depth, before the update
+        ASSIGN_OR_RETURN(stats.extra["probe_clean_abs_rel"], adv::BatchAbsRel(clean.disparities[0], batch.depth_gt));
+      }
       clean = {};
       const adv::GradientList g_clean = Gradients(theta_);
       adam_.zero_grad();
@@ -307,7 +304,7 @@ class AdversarialMode : public TrainingMode {
   struct ProbeLosses {
     std::map<std::string, double> losses;       // by family
     std::map<std::string, double> photometric;  // by family: MeanMinReprojection
-    std::map<std::string, double> abs_rel;  // by family and "clean" (scat.probe_depth_error)
+    std::map<std::string, double> abs_rel;      // by family (scat.probe_depth_error)
   };
 
   // The adversarial branch's loss with δ from each of the probe's noise families in place of
@@ -337,12 +334,6 @@ class AdversarialMode : public TrainingMode {
     }
     torch::NoGradGuard no_grad;
     ProbeLosses losses;
-    if (c_.config.probe_depth_error) {
-      auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
-                                       stereo_warmup);
-      ASSIGN_OR_RETURN(losses.abs_rel["clean"], adv::BatchAbsRel(out.disparities[0], batch.depth_gt));
-      restore();
-    }
     for (const auto& family : probe_families_) {
       auto inputs = batch.frames_aug.clone();
       for (size_t i = 0; i < c_.frame_ids.size(); ++i) {
@@ -451,7 +442,7 @@ class AdversarialMode : public TrainingMode {
   torch::optim::Adam generator_adam_;
   adv::GeneratorHistory history_;
   adv::CosineHistogram cosines_;
-  std::vector<std::string> probe_families_;  // "white" first (validated by the config)
+  std::vector<std::string> probe_families_;  // "white" first (ParseProbeNoise)
   int64_t step_ = 0;
 };
 
@@ -461,7 +452,8 @@ StatusOr<std::unique_ptr<TrainingMode>> MakeAdversarialMode(ModeContext context)
   if (context.config.mode != "ada" && context.config.mode != "scat") {
     return InvalidArgumentError("'" + context.config.mode + "' is not an adversarial mode (ada, scat)");
   }
-  return std::unique_ptr<TrainingMode>(new AdversarialMode(std::move(context)));
+  ASSIGN_OR_RETURN(auto probe_families, adv::ParseProbeNoise(context.config.probe_noise));
+  return std::unique_ptr<TrainingMode>(new AdversarialMode(std::move(context), std::move(probe_families)));
 }
 
 }  // namespace scat::train
