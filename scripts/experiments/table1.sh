@@ -3,7 +3,7 @@
 # trains baseline, da, ada, scat (and the ablations "CGS only", "SDN only") on TinyCity with
 # the same step budget and seed, evaluates each on the clean TinyCity test split and on all
 # 18 corruptions x 5 severities, and on the real KITTI clip (Velodyne GT) when ../shared is
-# there, then writes docs/results/table1.md with the exact commands and budgets.
+# there, then writes docs/results/table1_short.md with the exact commands and budgets.
 #
 #   scripts/experiments/table1.sh                        # defaults below (about 1 h on 2 cores)
 #   W=320 H=96 STEPS=3000 scripts/experiments/table1.sh  # a larger budget
@@ -32,7 +32,7 @@ FRAMES=${FRAMES:-60}
 EVAL_IMAGES=${EVAL_IMAGES:-24}
 CLIP_IMAGES=${CLIP_IMAGES:-0}
 MODELS=${MODELS:-"baseline da ada scat cgs_only sdn_only"}
-RESULTS=${RESULTS:-docs/results/table1.md}
+RESULTS=${RESULTS:-docs/results/table1_short.md}
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
 BIN="$BUILD_DIR/bin"

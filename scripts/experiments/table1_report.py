@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Writes docs/results/table1.md from the runs and scat-eval JSON reports of table1.sh.
+"""Writes docs/results/table1_short.md from the runs and scat-eval JSON reports of table1.sh.
 
 CE is normalised by our own baseline: CE_c = DEE_c(model) / DEE_c(baseline) per corruption,
 mCE = 100 x their mean; mRR is RoboDepth's (independent of the reference). The corrupted-suite
