@@ -18,7 +18,10 @@
 # run, committed), which is also what marks a run as done: the runner skips a run whose JSON
 # exists, so the table can be filled over several sessions even when out/ is gone (the runs
 # are deterministic: `base` is re-made bit-identically when needed). A killed run continues
-# from its last.ckpt. The report (docs/results/table1.md) is written from whatever JSON exists.
+# from its last.ckpt. The report (REPORT, default docs/results/table1.md) is written from whatever
+# JSON exists. Another budget needs its own RESULTS_DIR and REPORT, e.g.
+#   STEPS=840 DECAY_EPOCHS=8 RESULTS_DIR=docs/results/table1_long REPORT=docs/results/table1_long.md \
+#     PLAN="baseline:1 scat:1 ada:1" scripts/experiments/table1_converged.sh
 #
 #   scripts/experiments/table1_converged.sh
 #   SEEDS="1 2 3" MODELS="baseline scat ada" scripts/experiments/table1_converged.sh
@@ -29,6 +32,7 @@ cd "$(dirname "$0")/../.."
 BUILD_DIR=${BUILD_DIR:-build}
 OUT=${OUT:-out/table1_converged}
 RESULTS_DIR=${RESULTS_DIR:-docs/results/table1_converged}
+REPORT=${REPORT:-docs/results/table1.md}  # its hand-written reading: <REPORT without .md>_notes.md
 W=${W:-128}
 H=${H:-64}
 BATCH=${BATCH:-4}
@@ -39,7 +43,7 @@ STEPS=${STEPS:-280}
 DECAY_EPOCHS=${DECAY_EPOCHS:-3}
 TEST_DRIVES=${TEST_DRIVES:-10}
 # The order runs are made in: the three seeds of the main rows first, then the ablations.
-PLAN=${PLAN:-"baseline:1 scat:1 ada:1 baseline:2 scat:2 ada:2 baseline:3 scat:3 ada:3 da:1 cgs_only:1 sdn_only:1"}
+PLAN=${PLAN:-"baseline:1 scat:1 ada:1 baseline:2 scat:2 ada:2 baseline:3 scat:3 ada:3 da:1 cgs_only:1 sdn_only:1 noise:1 noise:2 noise:3"}
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
 BIN="$BUILD_DIR/bin"
@@ -47,7 +51,7 @@ BUDGET="W=$W H=$H BATCH=$BATCH PRETRAIN_STEPS=$PRETRAIN_STEPS BASE_STEPS=$BASE_S
 
 report() {
   /usr/bin/python3 scripts/experiments/table1_converged_report.py --results-dir "$RESULTS_DIR" \
-    --output docs/results/table1.md --budget "$BUDGET"
+    --output "$REPORT" --budget "$BUDGET"
 }
 if [ -n "${REPORT_ONLY:-}" ]; then report; exit 0; fi
 
@@ -111,16 +115,22 @@ settings() {  # the scat-train overrides of a model
     scat) echo "--set train.mode=scat" ;;
     cgs_only) echo "--set train.mode=scat --set scat.sdn=false" ;;
     sdn_only) echo "--set train.mode=scat --set scat.buffer=false --set scat.projection=false --set scat.ramp=false" ;;
+    # White-noise augmentation with no generator and no second branch: half of the inputs get
+    # Gaussian noise of σ drawn in [0, 0.44] (mean 0.22, the per-element RMS of ε = 135).
+    # Is the adversarial branch more than noise augmentation (docs/results/noise_families.md)?
+    noise) echo "--set train.mode=baseline --set augment.noise_prob=0.5 --set augment.noise_std_max=0.44" ;;
     *) echo "unknown model $1" >&2; exit 2 ;;
   esac
 }
 
-evaluate() {  # checkpoint, data root, split, gt, corrupted folder, json
+evaluate() {  # checkpoint, data root, split, gt, corrupted folder, json (its scat-eval log goes to $OUT/eval)
   [ -f "$6" ] && return 0
+  local log; log="$OUT/eval/$(basename "$6" .json).log"
+  mkdir -p "$OUT/eval"
   if ! "$BIN/scat-eval" --model "$1" --data "$2" --split "$3" --gt "$4" --corruptions all --severities 1-5 \
-    --kittic "$5" --json "$6.tmp" > "$6.log" 2>&1; then
+    --kittic "$5" --json "$6.tmp" > "$log" 2>&1; then
     # RoboDepth's RR is undefined for a clean DEE >= 1: keep the clean metrics alone.
-    "$BIN/scat-eval" --model "$1" --data "$2" --split "$3" --gt "$4" --json "$6.tmp" > "$6.log" 2>&1
+    "$BIN/scat-eval" --model "$1" --data "$2" --split "$3" --gt "$4" --json "$6.tmp" > "$log" 2>&1
   fi
   mv "$6.tmp" "$6"
 }
@@ -132,8 +142,8 @@ need_base() {  # makes pretrain and base when a run still needs them
     --set train.scheduler_step_epochs="$BASE_DECAY_EPOCHS" --set model.init_checkpoint="$OUT/runs/pretrain/last.ckpt"
 }
 
-summarise() {  # run name, model, seed -> RESULTS_DIR/<name>.json (written last: it marks the run done)
-  /usr/bin/python3 - "$OUT/runs/$1" "$RESULTS_DIR" "$1" "$2" "$3" "$BUDGET" <<'PY'
+summarise() {  # run folder, name, model, seed -> RESULTS_DIR/<name>.json (written last: it marks the run done)
+  /usr/bin/python3 - "$1" "$RESULTS_DIR" "$2" "$3" "$4" "$BUDGET" <<'PY'
 import json, os, sys
 run, results, name, model, seed, budget = sys.argv[1:7]
 rows = [json.loads(l) for l in open(os.path.join(run, "log.jsonl")) if l.strip()]
@@ -166,13 +176,13 @@ if [ ! -f "$RESULTS_DIR/base.json" ]; then
   if [ -n "$HAVE_CLIP" ]; then
     evaluate "$OUT/runs/base/last.ckpt" "$CLIP" "$CLIP_SPLIT" velodyne "$OUT/clip_c" "$RESULTS_DIR/eval/base_clip.json"
   fi
-  summarise base baseline 1
+  summarise "$OUT/runs/base" base baseline 1
   report
 fi
 for item in $PLAN; do
   m=${item%%:*}; seed=${item##*:}; name="${m}_s${seed}"
   [ -f "$RESULTS_DIR/$name.json" ] && continue
-  run="$OUT/runs/$name"
+  run="$OUT/runs/steps$STEPS/$name"  # pretrain and base are shared by every budget
   if [ ! -f "$run/done" ]; then
     need_base
     # shellcheck disable=SC2046
@@ -184,7 +194,7 @@ for item in $PLAN; do
   if [ -n "$HAVE_CLIP" ]; then
     evaluate "$run/last.ckpt" "$CLIP" "$CLIP_SPLIT" velodyne "$OUT/clip_c" "$RESULTS_DIR/eval/${name}_clip.json"
   fi
-  summarise "$name" "$m" "$seed"
+  summarise "$run" "$name" "$m" "$seed"
   report
   echo "finished $name"
 done

@@ -18,7 +18,8 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from table1_report import LABELS, PAPER  # noqa: E402
 
-MODELS = ["baseline", "da", "ada", "scat", "cgs_only", "sdn_only"]
+MODELS = ["baseline", "noise", "da", "ada", "scat", "cgs_only", "sdn_only"]
+LABELS = dict(LABELS, noise="+ white-noise aug. (p 0.5, σ ≤ 0.44)")
 GROUPS = {
     "noise": ["gaussian_noise", "shot_noise", "impulse_noise", "iso_noise"],
     "blur": ["defocus_blur", "glass_blur", "motion_blur", "zoom_blur"],
@@ -93,7 +94,7 @@ def robust(fn):
 def dataset_table(runs, dataset, title):
     base_reports = [r[dataset] for r in runs.get("baseline", []) if r.get(dataset) and "robustness" in r[dataset]]
     if not base_reports:
-        return f"### {title}\n\nNo baseline run evaluated yet.\n"
+        return f"## {title}\n\nNo baseline run evaluated yet.\n"
     base_dee = {}
     for rep in base_reports:
         for c in rep["robustness"]["corruptions"]:
@@ -107,7 +108,10 @@ def dataset_table(runs, dataset, title):
         ("mCE ↓ (RoboDepth MonoDepth2)", robust(lambda rep: rep["robustness"]["mce"]), True),
         ("mRR ↑", robust(lambda rep: rep["robustness"]["mrr"]), False),
     ]
-    lines = [f"### {title}", "", "Mean ± sample standard deviation over seeds (every seed's value in brackets).", "",
+    if dataset == "clip":  # the range where obstacles are (issue "Depth that sees the truck next to you")
+        cols[2:2] = [("clean abs_rel, gt < 15 m ↓", lambda rep: rep["near"]["abs_rel"] if "near" in rep else None, True),
+                     ("clean δ<1.25, gt < 15 m ↑", lambda rep: rep["near"]["a1"] if "near" in rep else None, False)]
+    lines = [f"## {title}", "", "Mean ± sample standard deviation over seeds (every seed's value in brackets).", "",
              "| model | seeds | " + " | ".join(c[0] for c in cols) + " |", "|---|---|" + "---|" * len(cols)]
     present = [m for m in MODELS if runs.get(m)]
     for m in present:
@@ -238,8 +242,8 @@ def main():
     doc = ["# Table 1: SCAT against a converged baseline, over seeds", "",
            "Written by `scripts/experiments/table1_converged.sh` (do not edit by hand; rerun it, or "
            "`REPORT_ONLY=1` to rewrite this page from the JSON files in "
-           "[table1_converged/](table1_converged/)). The earlier short, one-seed runs are in "
-           "[table1_short.md](table1_short.md).", "",
+           f"[{os.path.basename(a.results_dir)}/]({os.path.basename(a.results_dir)}/)). The earlier short, one-seed "
+           "runs are in [table1_short.md](table1_short.md).", "",
            f"Budget: `{a.budget}`.", "",
            "Setup: TinyCity at 128x64 (28 training drives of 12 frames, 70 steps per epoch at batch 4). "
            "`pretrain`: supervised depth + exact poses. `base`: the self-supervised baseline from "
@@ -250,7 +254,7 @@ def main():
            "dataset rendered with another seed; exact depth) and the real KITTI clip frames with "
            "LiDAR, each clean and under all 18 corruptions x 5 severities, median scaling.", "",
            f"Runs done: {', '.join(done) if done else 'none'}.", ""]
-    notes = os.path.join(os.path.dirname(a.output) or ".", "table1_converged_notes.md")
+    notes = os.path.splitext(a.output)[0] + "_notes.md"  # hand-written reading, kept across rewrites
     if os.path.exists(notes):
         with open(notes) as f:
             doc += [f.read()]

@@ -140,7 +140,7 @@ def main():
            "### Gradient cosine cos(g_clean, g_adv) over training", "", cosines(a.out, models, results_dir),
            "### Training cost", "", timings(a.out, models),
            "### The paper's numbers (MonoDepth2 R18, 640x192, KITTI; for shape only)", "", PAPER, ""]
-    notes = os.path.join(results_dir, "table1_notes.md")
+    notes = os.path.join(results_dir, "table1_short_notes.md")
     if os.path.exists(notes):  # hand-written reading of the last run, kept across reruns
         with open(notes) as f:
             doc[4:4] = [f.read()]
