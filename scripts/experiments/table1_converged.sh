@@ -26,6 +26,8 @@
 #   scripts/experiments/table1_converged.sh
 #   SEEDS="1 2 3" MODELS="baseline scat ada" scripts/experiments/table1_converged.sh
 #   REPORT_ONLY=1 scripts/experiments/table1_converged.sh
+#   PLAN="scat_eps20:1 scat_eps60:1 scat_eps180:1 scat_kappa0.3:1 scat_kappa0.5:1 scat_kappa1.0:1" \
+#     scripts/experiments/table1_converged.sh            # the sweeps (Tables 3-4 shape)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -119,6 +121,10 @@ settings() {  # the scat-train overrides of a model
     # Gaussian noise of σ drawn in [0, 0.44] (mean 0.22, the per-element RMS of ε = 135).
     # Is the adversarial branch more than noise augmentation (docs/results/noise_families.md)?
     noise) echo "--set train.mode=baseline --set augment.noise_prob=0.5 --set augment.noise_std_max=0.44" ;;
+    # The paper's Tables 3 and 4 in shape: mode scat with one setting changed (ε at 640x192;
+    # κ of the skip connections), one seed each unless the plan says more.
+    scat_eps*) echo "--set train.mode=scat --set scat.epsilon=${1#scat_eps}" ;;
+    scat_kappa*) echo "--set train.mode=scat --set scat.kappa=${1#scat_kappa}" ;;
     *) echo "unknown model $1" >&2; exit 2 ;;
   esac
 }

@@ -141,6 +141,36 @@ def dataset_table(runs, dataset, title):
     return "\n".join(lines) + "\n"
 
 
+def sweep(runs, prefix, default_value, title):
+    """One setting of mode scat varied (the paper's Tables 3-4 shape); `scat` is the default point."""
+    points = {}
+    for m, rs in runs.items():
+        if m.startswith(prefix):
+            points[float(m[len(prefix):])] = m
+    if not points:
+        return f"{title}: not run.\n"
+    if runs.get("scat"):
+        points.setdefault(default_value, "scat")
+    base_dee = {}
+    for r in runs.get("baseline", []):
+        for c in r["tinycity"]["robustness"]["corruptions"]:
+            base_dee.setdefault(c["corruption"], []).append(c["dee"])
+    base_dee = {k: sum(v) / len(v) for k, v in base_dee.items()}
+    cols = [("TinyCity clean abs_rel ↓", "tinycity", lambda rep: rep["abs_rel"]),
+            ("TinyCity corrupted abs_rel ↓", "tinycity", robust(suite_abs_rel)),
+            ("TinyCity mCE ↓ (our baseline = 100)", "tinycity", robust(lambda rep: mce_against(rep, base_dee))),
+            ("clip abs_rel ↓", "clip", lambda rep: rep["abs_rel"]),
+            ("clip abs_rel, gt < 15 m ↓", "clip", lambda rep: rep["near"]["abs_rel"] if "near" in rep else None)]
+    lines = [f"{title}:", "", "| value | run | " + " | ".join(c[0] for c in cols) + " | mean cos |",
+             "|---|---|" + "---|" * len(cols) + "---|"]
+    for v in sorted(points):
+        m = points[v]
+        cos = [r["grad_cos"]["mean"] for r in runs[m] if r.get("grad_cos")]
+        lines.append(f"| {v:g}{' (default)' if v == default_value else ''} | {m} | " +
+                     " | ".join(fmt(collect(runs, m, d, f)) for _, d, f in cols) + f" | {fmt(cos)} |")
+    return "\n".join(lines) + "\n"
+
+
 def curve_text(curve):
     return ", ".join(f"{s}: {v:.3f}" for s, v, _ in curve)
 
@@ -158,7 +188,7 @@ def curves(base, runs):
         q = last_quarter(c)
         lines.append(f"| base (the common start) | {curve_text(c)} | {100 * q:+.1f} %"
                      f"{' (plateau: under 2 %)' if abs(q) < 0.02 else ''} |")
-    for m in MODELS:
+    for m in MODELS + sorted(set(runs) - set(MODELS)):
         for r in runs.get(m, []):
             c = r.get("val_curve") or []
             if c:
@@ -168,7 +198,7 @@ def curves(base, runs):
 
 def cosines(runs):
     lines = ["| run | steps | mean cos(g_clean, g_adv) | share negative |", "|---|---|---|---|"]
-    for m in MODELS:
+    for m in MODELS + sorted(set(runs) - set(MODELS)):
         for r in runs.get(m, []):
             h = r.get("grad_cos")
             if h:
@@ -268,6 +298,9 @@ def main():
             dataset_table(runs, "tinycity", f"TinyCity, unseen drives ({test_images} images), clean and 18 x 5 corruptions"),
             dataset_table(runs, "clip", f"Real KITTI clip ({clip_images} frames, Velodyne), clean and 18 x 5 corruptions"),
             "## The paper's claims at this budget (TinyCity)", "", claims(runs),
+            "## Sweeps (mode scat, one setting changed)", "",
+            sweep(runs, "scat_eps", 135.0, "ε at 640x192 (the paper's Table 3; scaled to 128x64 by the trainer)"),
+            sweep(runs, "scat_kappa", 0.7, "κ, the skip-connection scale of SDN (the paper's Table 4)"),
             "## Gradient cosine per run", "", cosines(runs),
             "## Training cost", "", costs(runs),
             "## The paper's numbers (MonoDepth2 R18, 640x192, KITTI; for shape only)", "", PAPER, ""]
