@@ -26,8 +26,8 @@
 #   scripts/experiments/table1_converged.sh
 #   SEEDS="1 2 3" MODELS="baseline scat ada" scripts/experiments/table1_converged.sh
 #   REPORT_ONLY=1 scripts/experiments/table1_converged.sh
-#   PLAN="scat_eps20:1 scat_eps60:1 scat_eps180:1 scat_kappa0.3:1 scat_kappa0.5:1 scat_kappa1.0:1" \
-#     scripts/experiments/table1_converged.sh            # the sweeps (Tables 3-4 shape)
+#   PLAN="scat_eps20:1 scat_eps60:1 scat_eps180:1 scat_kappa0.3:1 scat_kappa0.5:1" \
+#     scripts/experiments/table1_converged.sh            # the sweeps (Tables 3-4 shape; κ 1 = cgs_only)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 

@@ -141,8 +141,9 @@ def dataset_table(runs, dataset, title):
     return "\n".join(lines) + "\n"
 
 
-def sweep(runs, prefix, default_value, title):
-    """One setting of mode scat varied (the paper's Tables 3-4 shape); `scat` is the default point."""
+def sweep(runs, prefix, default_value, title, extra=None):
+    """One setting of mode scat varied (the paper's Tables 3-4 shape); `scat` is the default point,
+    `extra` {value: model} adds rows that are the same setting under another name."""
     points = {}
     for m, rs in runs.items():
         if m.startswith(prefix):
@@ -151,6 +152,9 @@ def sweep(runs, prefix, default_value, title):
         return f"{title}: not run.\n"
     if runs.get("scat"):
         points.setdefault(default_value, "scat")
+    for v, m in (extra or {}).items():
+        if runs.get(m):
+            points.setdefault(v, m)
     base_dee = {}
     for r in runs.get("baseline", []):
         for c in r["tinycity"]["robustness"]["corruptions"]:
@@ -300,7 +304,8 @@ def main():
             "## The paper's claims at this budget (TinyCity)", "", claims(runs),
             "## Sweeps (mode scat, one setting changed)", "",
             sweep(runs, "scat_eps", 135.0, "ε at 640x192 (the paper's Table 3; scaled to 128x64 by the trainer)"),
-            sweep(runs, "scat_kappa", 0.7, "κ, the skip-connection scale of SDN (the paper's Table 4)"),
+            sweep(runs, "scat_kappa", 0.7, "κ, the skip-connection scale of SDN (the paper's Table 4; κ = 1 is "
+                  "\"CGS only\")", extra={1.0: "cgs_only"}),
             "## Gradient cosine per run", "", cosines(runs),
             "## Training cost", "", costs(runs),
             "## The paper's numbers (MonoDepth2 R18, 640x192, KITTI; for shape only)", "", PAPER, ""]
