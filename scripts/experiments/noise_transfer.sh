@@ -16,7 +16,7 @@
 # skipped), the report docs/results/noise_transfer.md from whatever JSON exists.
 #
 #   scripts/experiments/noise_transfer.sh
-#   SEEDS="1 2 3 4" scripts/experiments/noise_transfer.sh
+#   SEEDS="1 2 3" scripts/experiments/noise_transfer.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -30,7 +30,7 @@ H=${H:-96}
 BATCH=${BATCH:-4}
 STEPS=${STEPS:-400}
 LR=${LR:-5e-5}
-SEEDS=${SEEDS:-"1 2 3"}
+SEEDS=${SEEDS:-"1 2"}
 ARMS=${ARMS:-"control noise"}
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
