@@ -69,17 +69,8 @@ if [ -d "$CLIP/$DRIVE" ]; then
   fi
 fi
 
-settings() {  # the scat-train overrides of a model
-  case "$1" in
-    baseline) echo "--set train.mode=baseline" ;;
-    da) echo "--set train.mode=da" ;;
-    ada) echo "--set train.mode=ada" ;;
-    scat) echo "--set train.mode=scat" ;;
-    cgs_only) echo "--set train.mode=scat --set scat.sdn=false" ;;
-    sdn_only) echo "--set train.mode=scat --set scat.buffer=false --set scat.projection=false --set scat.ramp=false" ;;
-    *) echo "unknown model $1" >&2; exit 2 ;;
-  esac
-}
+# shellcheck source=scripts/experiments/models.sh
+source scripts/experiments/models.sh
 common="--data $DATA --set model.width=$W --set model.height=$H --set train.batch_size=$BATCH --set train.seed=$SEED \
 --set train.max_steps=$STEPS --set train.epochs=1000 --set data.val_max_images=20 --set output.log_every_steps=20 \
 --set scat.ramp_steps=$((STEPS / 4 > 0 ? STEPS / 4 : 1)) --set scat.buffer_push_every_steps=$((STEPS / 10 > 0 ? STEPS / 10 : 1))"
