@@ -16,8 +16,10 @@ SEED=${SEED:-2}
 CLIP=../shared/data/kitti_raw_clip
 mkdir -p models/experiments "$OUT/export"
 for m in scat baseline; do
-  run="$OUT/runs/${m}_s$SEED"
-  [ -f "$run/last.ckpt" ] || run="$OUT/runs/steps280/${m}_s$SEED"
+  # table1_converged.sh keeps runs in runs/steps<STEPS>/; the 2026-12-23 runs of seeds 1-3 were
+  # made before that layout, directly in runs/.
+  run="$OUT/runs/steps${STEPS:-280}/${m}_s$SEED"
+  [ -f "$run/last.ckpt" ] || run="$OUT/runs/${m}_s$SEED"
   [ -f "$run/last.ckpt" ] || { echo "no run ${m}_s$SEED under $OUT/runs (run table1_converged.sh)" >&2; exit 2; }
   dst="models/experiments/$m.ckpt" tmp="$OUT/export/$m.ckpt"
   "$BIN/scat-export" --model "$run/last.ckpt" --output "$tmp" --fp16 --no-pose

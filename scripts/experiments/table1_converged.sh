@@ -24,7 +24,7 @@
 #     PLAN="baseline:1 scat:1 ada:1" scripts/experiments/table1_converged.sh
 #
 #   scripts/experiments/table1_converged.sh
-#   SEEDS="1 2 3" MODELS="baseline scat ada" scripts/experiments/table1_converged.sh
+#   PLAN="baseline:4 scat:4 ada:4" scripts/experiments/table1_converged.sh   # more seeds (model:seed)
 #   REPORT_ONLY=1 scripts/experiments/table1_converged.sh
 #   PLAN="scat_eps20:1 scat_eps60:1 scat_eps180:1 scat_kappa0.3:1 scat_kappa0.5:1" \
 #     scripts/experiments/table1_converged.sh            # the sweeps (Tables 3-4 shape; κ 1 = cgs_only)
@@ -124,6 +124,13 @@ evaluate() {  # checkpoint, data root, split, gt, corrupted folder, json (its sc
   mv "$6.tmp" "$6"
 }
 
+evaluate_run() {  # checkpoint, run name: the unseen TinyCity drives, and the real clip when it is there
+  evaluate "$1" "$TEST" "$TEST/splits/test_files.txt" annotated "$OUT/tinycity_c" "$RESULTS_DIR/eval/$2_tinycity.json"
+  if [ -n "$HAVE_CLIP" ]; then
+    evaluate "$1" "$CLIP" "$CLIP_SPLIT" velodyne "$OUT/clip_c" "$RESULTS_DIR/eval/$2_clip.json"
+  fi
+}
+
 need_base() {  # makes pretrain and base when a run still needs them
   train "$OUT/runs/pretrain" --set train.mode=supervised --set train.max_steps="$PRETRAIN_STEPS" --set train.seed=1 \
     --set loss.pose_weight=1
@@ -161,10 +168,7 @@ PY
 mkdir -p "$RESULTS_DIR/eval"
 if [ ! -f "$RESULTS_DIR/base.json" ]; then
   need_base
-  evaluate "$OUT/runs/base/last.ckpt" "$TEST" "$TEST/splits/test_files.txt" annotated "$OUT/tinycity_c" "$RESULTS_DIR/eval/base_tinycity.json"
-  if [ -n "$HAVE_CLIP" ]; then
-    evaluate "$OUT/runs/base/last.ckpt" "$CLIP" "$CLIP_SPLIT" velodyne "$OUT/clip_c" "$RESULTS_DIR/eval/base_clip.json"
-  fi
+  evaluate_run "$OUT/runs/base/last.ckpt" base
   summarise "$OUT/runs/base" base baseline 1
   report
 fi
@@ -179,10 +183,7 @@ for item in $PLAN; do
       --set train.scheduler_step_epochs="$DECAY_EPOCHS" --set model.init_checkpoint="$OUT/runs/base/last.ckpt" \
       --set scat.ramp_steps=$((STEPS / 4)) --set scat.buffer_push_every_steps=$((STEPS / 10))
   fi
-  evaluate "$run/last.ckpt" "$TEST" "$TEST/splits/test_files.txt" annotated "$OUT/tinycity_c" "$RESULTS_DIR/eval/${name}_tinycity.json"
-  if [ -n "$HAVE_CLIP" ]; then
-    evaluate "$run/last.ckpt" "$CLIP" "$CLIP_SPLIT" velodyne "$OUT/clip_c" "$RESULTS_DIR/eval/${name}_clip.json"
-  fi
+  evaluate_run "$run/last.ckpt" "$name"
   summarise "$run" "$name" "$m" "$seed"
   report
   echo "finished $name"
