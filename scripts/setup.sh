@@ -8,6 +8,8 @@ PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
   # model + numerics
   libtorch-dev libopenblas0-openmp
+  # distributed training: the headers of the Gloo that LibTorch's c10d was built with
+  libgloo-dev
   # images
   libopencv-dev
   # transport

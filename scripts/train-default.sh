@@ -26,6 +26,7 @@
 #
 #   scripts/train-default.sh            # defaults below; everything lands in out/default/
 #   STAGE1_MIN=60 scripts/train-default.sh
+#   OUT=out/default_noise NOISE_PROB=0.5 NOISE_STD=0.44 NO_SHIP=1 scripts/train-default.sh   # an experiment
 # A finished stage leaves a `done` file in its run folder and is not run again; an
 # interrupted stage 1 is resumed.
 set -euo pipefail
@@ -42,6 +43,12 @@ STAGE2_MIN=${STAGE2_MIN:-0}
 STAGE2_FREEZE=${STAGE2_FREEZE:-100}
 STAGE2_LR=${STAGE2_LR:-1e-5}
 BATCH=${BATCH:-4}
+# Stage 1's Gaussian input noise: the probability per image and the largest σ (uniform in
+# [0, σ]); docs/results/noise_transfer.md measures the strong setting p 0.5, σ 0.44.
+NOISE_PROB=${NOISE_PROB:-0.3}
+NOISE_STD=${NOISE_STD:-0.03}
+# NO_SHIP=1: train, export and evaluate the candidate, but leave models/default.ckpt alone.
+NO_SHIP=${NO_SHIP:-}
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
 
@@ -75,7 +82,7 @@ else
     --set augment.brightness=0.35 --set augment.contrast=0.35 --set augment.saturation=0.4 \
     --set augment.hue=0.1 --set augment.grayscale_prob=0.2 --set augment.channel_shuffle_prob=0.3 \
     --set augment.gamma=0.3 --set augment.blur_prob=0.3 --set augment.blur_sigma_max=1.0 \
-    --set augment.noise_prob=0.3 --set augment.noise_std_max=0.03
+    --set augment.noise_prob="$NOISE_PROB" --set augment.noise_std_max="$NOISE_STD"
 fi
 touch "$S1/done"
 MODEL="$S1/best.ckpt"
@@ -130,7 +137,11 @@ if [ -d "$CLIP/$DRIVE" ] && [ -f models/default.ckpt ] && [ -z "${FORCE_SHIP:-}"
     echo "the candidate does not lower abs_rel on the real frames: models/default.ckpt stays (both in $OUT/clip_*.md)"
   fi
 fi
-if [ "$SHIP" = 1 ]; then
+SHIPPED=models/default.ckpt
+if [ -n "$NO_SHIP" ]; then
+  SHIPPED="$OUT/candidate.ckpt"
+  echo "NO_SHIP: models/default.ckpt left alone; evaluating the candidate $SHIPPED"
+elif [ "$SHIP" = 1 ]; then
   cp "$OUT/candidate.ckpt" models/default.ckpt.tmp && mv models/default.ckpt.tmp models/default.ckpt
   echo "shipped the candidate as models/default.ckpt"
 fi
@@ -141,29 +152,29 @@ REPORT="$OUT/metrics.md"
   echo "# Default model: measured metrics"
   echo
   echo "## TinyCity test split (annotated, exact depth)"
-  "$BIN/scat-eval" --model models/default.ckpt --data "$OUT/tinycity" \
+  "$BIN/scat-eval" --model "$SHIPPED" --data "$OUT/tinycity" \
     --split "$OUT/tinycity/splits/test_files.txt" --gt annotated --store --json "$OUT/tinycity_model.json"
   "$BIN/scat-eval" --baseline median --data "$OUT/tinycity" \
     --split "$OUT/tinycity/splits/test_files.txt" --gt annotated --json "$OUT/tinycity_median.json"
   if [ -d "$CLIP/$DRIVE" ]; then
     echo
     echo "## Real KITTI frames 0-14 of the clip (never trained on; Velodyne ground truth)"
-    "$BIN/scat-eval" --model models/default.ckpt --data "$CLIP" --split "$OUT/clip_eval.txt" \
+    "$BIN/scat-eval" --model "$SHIPPED" --data "$CLIP" --split "$OUT/clip_eval.txt" \
       --gt velodyne --store --json "$OUT/clip_model.json"
     "$BIN/scat-eval" --baseline median --data "$CLIP" --split "$OUT/clip_eval.txt" \
       --gt velodyne --json "$OUT/clip_median.json"
     echo
     echo "## The same frames in metres (no median scaling: the served output)"
-    "$BIN/scat-eval" --model models/default.ckpt --data "$CLIP" --split "$OUT/clip_eval.txt" \
+    "$BIN/scat-eval" --model "$SHIPPED" --data "$CLIP" --split "$OUT/clip_eval.txt" \
       --gt velodyne --no-median-scaling --store --json "$OUT/clip_model_metric.json"
     # Colour maps of real frames with near vehicles (the truck beside the car, the queue ahead).
     mkdir -p "$OUT/colormaps"
     for f in 0 5 10 14; do
       ln -sf "$(realpath "$CLIP/$DRIVE/image_02/data/$(printf %010d "$f").png")" "$OUT/colormaps/clip_$f.png"
     done
-    "$BIN/scat-predict" --model models/default.ckpt --input "$OUT/colormaps" --output "$OUT/colormaps/pred" \
+    "$BIN/scat-predict" --model "$SHIPPED" --input "$OUT/colormaps" --output "$OUT/colormaps/pred" \
       --format color,npy > /dev/null
   fi
 } | tee "$REPORT"
-ls -l models/default.ckpt
-echo "train-default.sh: wrote models/default.ckpt; metrics in $REPORT"
+ls -l "$SHIPPED"
+echo "train-default.sh: $SHIPPED evaluated; metrics in $REPORT"

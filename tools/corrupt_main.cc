@@ -25,6 +25,7 @@
 #include "core/corrupt/corruption.h"
 #include "core/io/file.h"
 #include "core/io/image.h"
+#include "core/metrics/robustness_sweep.h"
 #include "core/util/allocator.h"
 
 namespace fs = std::filesystem;
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
   app.add_option("--input", input, "an image, or a folder searched recursively (the KITTI raw root with --split)");
   app.add_option("--output", output, "output folder: <corruption>/<severity>/<relative path>");
   app.add_option("--corruption", corruption, "a name, a comma-separated list, or all")->capture_default_str();
-  app.add_option("--severity", severity, "1-5, a comma-separated list, or all")->capture_default_str();
+  app.add_option("--severity", severity, "a severity 1-5, a list or range (1,3,5 or 1-5), or all")->capture_default_str();
   app.add_option("--seed", seed, "seed of the NumPy-legacy random stream, reset per image and case")
       ->capture_default_str();
   app.add_option("--split", split, "Monodepth2 split file (<date>/<drive> <frame> <l|r>) under --input");
@@ -115,33 +116,16 @@ int main(int argc, char** argv) {
     spdlog::error("--input and --output are required");
     return 2;
   }
-  std::vector<std::string> names;
-  if (corruption == "all") {
-    for (const auto& c : corrupt::ListCorruptions()) names.push_back(c.name);
-  } else {
-    std::stringstream ss(corruption);
-    for (std::string n; std::getline(ss, n, ',');) {
-      if (auto f = corrupt::FindCorruption(n); !f.ok()) {
-        spdlog::error("{}", f.status().message());
-        return 2;
-      }
-      names.push_back(n);
+  auto names_or = metrics::ParseCorruptionList(corruption);
+  auto severities_or = metrics::ParseSeverityList(severity);
+  for (const Status& s : {names_or.status(), severities_or.status()}) {
+    if (!s.ok()) {
+      spdlog::error("{}", s.message());
+      return 2;
     }
   }
-  std::vector<int> severities;
-  if (severity == "all") {
-    severities = {1, 2, 3, 4, 5};
-  } else {
-    std::stringstream ss(severity);
-    for (std::string s; std::getline(ss, s, ',');) {
-      const int v = std::atoi(s.c_str());
-      if (v < 1 || v > 5 || std::to_string(v) != s) {
-        spdlog::error("severity must be 1-5 or all, got '{}'", s);
-        return 2;
-      }
-      severities.push_back(v);
-    }
-  }
+  const std::vector<std::string> names = std::move(*names_or);
+  const std::vector<int> severities = std::move(*severities_or);
   int width = 0, height = 0;
   if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 0 || height < 0) {
     spdlog::error("--size must be WxH, got '{}'", size);

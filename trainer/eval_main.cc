@@ -28,6 +28,7 @@
 #include "core/estimator/depth_estimator.h"
 #include "core/io/file.h"
 #include "core/kitti/split.h"
+#include "core/metrics/robustness_sweep.h"
 #include "core/util/allocator.h"
 #include "core/util/threads.h"
 #include "trainer/eval/evaluation_store.h"
@@ -146,10 +147,10 @@ int main(int argc, char** argv) {
   std::optional<eval::RobustnessOptions> robust;
   if (!corruptions.empty()) {
     eval::RobustnessOptions r;
-    auto names = eval::ParseCorruptionList(corruptions);
+    auto names = metrics::ParseCorruptionList(corruptions);
     if (!names.ok()) return Fail(kBadArguments, names.status());
     r.corruptions = *names;
-    auto sevs = eval::ParseSeverityList(severities);
+    auto sevs = metrics::ParseSeverityList(severities);
     if (!sevs.ok()) return Fail(kBadArguments, sevs.status());
     r.severities = *sevs;
     r.kittic_dir = kittic;

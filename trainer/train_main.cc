@@ -3,6 +3,8 @@
 //   scat-train --data DIR [--config FILE.yaml] [--set key=value ...] [--output DIR]
 //   scat-train --resume --output DIR [--set key=value ...]
 //   scat-train --plot --output DIR          (re-draw DIR/loss.png from DIR/log.jsonl)
+//   scat-train --nproc 2 --data DIR ...     (data-parallel on this machine: 2 ranks)
+//   RANK=r WORLD_SIZE=n MASTER_ADDR=host MASTER_PORT=p scat-train ...   (one rank, as torchrun)
 //
 // Every option has a dotted key, a default and a description (listed by --help and in
 // docs/training.md); YAML files give them as nested maps, --set overrides the file.
@@ -18,6 +20,8 @@
 
 #include "core/util/allocator.h"
 #include "trainer/train/config.h"
+#include "trainer/train/distributed.h"
+#include "trainer/train/local_ranks.h"
 #include "trainer/train/progress.h"
 #include "trainer/train/trainer.h"
 
@@ -49,6 +53,7 @@ int main(int argc, char** argv) {
   std::string config_file, data, output;
   std::vector<std::string> overrides;
   bool resume = false, plot_only = false, print_config = false;
+  int nproc = 0;
   app.add_option("--config", config_file, "YAML configuration file");
   app.add_option("--set", overrides, "override one option: key=value (repeatable)");
   app.add_option("--data", data, "dataset root (same as --set data.root=DIR)");
@@ -56,6 +61,9 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", resume, "continue the run in --output from its last.ckpt");
   app.add_flag("--plot", plot_only, "only re-draw <output>/loss.png from <output>/log.jsonl");
   app.add_flag("--print-config", print_config, "print the effective configuration as YAML and exit");
+  app.add_option("--nproc", nproc,
+                 "start this many data-parallel ranks on this machine (c10d/Gloo on loopback); train.batch_size is the "
+                 "global batch");
   app.footer(OptionsHelp());
   CLI11_PARSE(app, argc, argv);
 
@@ -99,7 +107,28 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  auto trainer = Trainer::Create(config);
+  if (nproc > 0) {  // the launcher: the same command line for every rank, without --nproc
+    std::vector<std::string> child;
+    for (int i = 0; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--nproc") {
+        ++i;
+        continue;
+      }
+      if (a.rfind("--nproc=", 0) == 0) continue;
+      child.push_back(a);
+    }
+    auto code = RunLocalRanks(nproc, child, config.threads != 0);
+    if (!code.ok()) return fail(code.status(), 2);
+    return *code;
+  }
+  auto dist = DistributedOptionsFromEnv();
+  if (!dist.ok()) return fail(dist.status(), 2);
+  if (dist->world_size > 1) {
+    spdlog::set_pattern("[%Y-%m-%d %H:%M:%S.%e] [rank " + std::to_string(dist->rank) + "] [%l] %v");
+    if (dist->rank != 0) spdlog::set_level(spdlog::level::warn);  // rank 0 reports for the run
+  }
+  auto trainer = Trainer::Create(config, *dist);
   if (!trainer.ok()) return fail(trainer.status(), 2);
   if (resume) {
     if (Status s = (*trainer)->Resume(); !s.ok()) return fail(s, 2);

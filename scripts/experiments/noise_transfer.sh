@@ -17,6 +17,7 @@
 #
 #   scripts/experiments/noise_transfer.sh
 #   SEEDS="1 2 3" scripts/experiments/noise_transfer.sh
+#   SEEDS="1 2 3 4" REFIT="start noise_s1 noise_s2" scripts/experiments/noise_transfer.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -32,6 +33,7 @@ STEPS=${STEPS:-400}
 LR=${LR:-5e-5}
 SEEDS=${SEEDS:-"1 2"}
 ARMS=${ARMS:-"control noise"}
+REFIT=${REFIT:-}  # run names whose JSON predates the fitted scale: retrain and re-evaluate them
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
 BIN="$BUILD_DIR/bin"
@@ -65,15 +67,38 @@ arm() {
   esac
 }
 
+# A run's results are complete when they hold the TinyCity-fitted metric scale (added
+# 2026-12-24; older JSON lacks it and is redone for the names in REFIT).
+complete() { [ -f "$RESULTS_DIR/$1.json" ] && grep -q '"clip_metric_fitted"' "$RESULTS_DIR/$1.json"; }
+wanted() { complete "$1" && return 1; [ ! -f "$RESULTS_DIR/$1.json" ] || [[ " $REFIT " == *" $1 "* ]]; }
+
 evaluate() {  # checkpoint, name
   local ck=$1 name=$2
-  [ -f "$RESULTS_DIR/$name.json" ] || {
+  wanted "$name" && {
     "$BIN/scat-eval" --model "$ck" --data "$CLIP" --split "$CLIP_SPLIT" --gt velodyne --json "$OUT/eval/$name.clip.json" \
       > "$OUT/eval/$name.clip.log" 2>&1
     "$BIN/scat-eval" --model "$ck" --data "$CLIP" --split "$CLIP_SPLIT" --gt velodyne --no-median-scaling \
       --json "$OUT/eval/$name.clip_metric.json" > "$OUT/eval/$name.clip_metric.log" 2>&1
     "$BIN/scat-eval" --model "$ck" --data "$DATA" --split "$TEST_SPLIT" --gt annotated --json "$OUT/eval/$name.tinycity.json" \
       > "$OUT/eval/$name.tinycity.log" 2>&1
+    # The served scale fitted on synthetic data only: the mean per-image median ratio on
+    # TinyCity's validation drives (exact depth), written into the checkpoint with
+    # scat-export --depth-scale, then the real frames in metres with it.
+    "$BIN/scat-eval" --model "$ck" --data "$DATA" --split "$DATA/splits/val_files.txt" --gt annotated \
+      --json "$OUT/eval/$name.tinycity_val.json" > "$OUT/eval/$name.tinycity_val.log" 2>&1
+    local fitted
+    fitted=$(/usr/bin/python3 - "$OUT/eval/$name.tinycity_val.json" "$OUT/eval/$name.clip_metric.log" <<'PY'
+import json, re, sys
+scale = json.load(open(sys.argv[1]))["scale"]["mean"]
+unit = float(re.search(r"depth_scale ([0-9.]+) m per unit", open(sys.argv[2]).read()).group(1))
+print(f"{scale * unit:.6f}")
+PY
+)
+    "$BIN/scat-export" --model "$ck" --output "$OUT/eval/$name.fitted.ckpt" --no-pose --depth-scale "$fitted" \
+      > "$OUT/eval/$name.export.log" 2>&1
+    "$BIN/scat-eval" --model "$OUT/eval/$name.fitted.ckpt" --data "$CLIP" --split "$CLIP_SPLIT" --gt velodyne \
+      --no-median-scaling --json "$OUT/eval/$name.clip_metric_fitted.json" > "$OUT/eval/$name.clip_metric_fitted.log" 2>&1
+    rm -f "$OUT/eval/$name.fitted.ckpt"
     /usr/bin/python3 - "$OUT/eval" "$name" "$RESULTS_DIR" "$BUDGET" "$OUT/runs/$name/log.jsonl" <<'PY'
 import json, os, sys
 ev, name, results, budget, log = sys.argv[1:6]
@@ -90,7 +115,9 @@ def metrics(path):
 res = {"run": name, "budget": budget,
        "clip": metrics(os.path.join(ev, name + ".clip.json")),
        "clip_metric": metrics(os.path.join(ev, name + ".clip_metric.json")),
-       "tinycity": metrics(os.path.join(ev, name + ".tinycity.json"))}
+       "tinycity": metrics(os.path.join(ev, name + ".tinycity.json")),
+       "tinycity_val": metrics(os.path.join(ev, name + ".tinycity_val.json")),
+       "clip_metric_fitted": metrics(os.path.join(ev, name + ".clip_metric_fitted.json"))}
 if os.path.exists(log):
     res["train_log_tail"] = [json.loads(l) for l in open(log) if l.strip()][-1:]
 tmp = os.path.join(results, name + ".json.tmp")
@@ -104,7 +131,7 @@ evaluate "$START" start
 for seed in $SEEDS; do
   for a in $ARMS; do
     name="${a}_s${seed}"
-    [ -f "$RESULTS_DIR/$name.json" ] && continue
+    wanted "$name" || continue
     run="$OUT/runs/$name"
     if [ ! -f "$run/done" ]; then
       if [ -f "$run/last.ckpt" ]; then
@@ -132,6 +159,8 @@ cols = [("clip abs_rel ↓", lambda r: r["clip"]["abs_rel"]), ("clip δ<1.25 ↑
         ("clip δ<1.25, gt < 15 m ↑", lambda r: r["clip"]["near"]["a1"]),
         ("clip abs_rel in metres ↓", lambda r: r["clip_metric"]["abs_rel"]),
         ("scale (median gt / median pred)", lambda r: r["clip"]["scale"]["mean"]),
+        ("clip abs_rel in metres, scale fitted on TinyCity val ↓", lambda r: r["clip_metric_fitted"]["abs_rel"]),
+        ("TinyCity val scale", lambda r: r["tinycity_val"]["scale"]["mean"]),
         ("TinyCity road test abs_rel ↓", lambda r: r["tinycity"]["abs_rel"])]
 def cell(vals):
     if not vals:
@@ -151,7 +180,15 @@ for label, names in groups:
     rs = [runs[n] for n in names if n in runs]
     if not rs:
         continue
-    lines.append(f"| {label} | {len(rs)} | " + " | ".join(cell([f(r) for r in rs]) for _, f in cols) + " |")
+    def values(f):
+        out = []
+        for r in rs:
+            try:
+                out.append(f(r))
+            except KeyError:  # runs from before a column existed
+                pass
+        return out
+    lines.append(f"| {label} | {len(rs)} | " + " | ".join(cell(values(f)) for _, f in cols) + " |")
 notes = os.path.splitext(report)[0] + "_notes.md"
 if os.path.exists(notes):
     lines += ["", open(notes).read()]

@@ -13,7 +13,7 @@
 #include <ctime>
 #include <filesystem>
 
-#include "core/corrupt/corruption.h"
+#include "core/metrics/robustness_sweep.h"
 #include "core/io/image.h"
 #include "server/metrics/metrics_reporter.h"
 
@@ -98,15 +98,11 @@ Status ProbeOptions::Validate() const {
   if (interval_seconds < 0) return InvalidArgumentError("probe.interval_seconds must not be negative");
   if (max_canary_frames < 1) return InvalidArgumentError("probe.max_canary_frames must be at least 1");
   if (corruptions.empty()) return InvalidArgumentError("probe.corruptions must name at least one corruption");
-  if (!(corruptions.size() == 1 && corruptions[0] == "all"))
-    for (const auto& c : corruptions) RETURN_IF_ERROR(corrupt::FindCorruption(c).status().WithContext("probe"));
-  for (int s : severities)
-    if (s < 1 || s > 5) return InvalidArgumentError("probe: severity " + std::to_string(s) + " is outside 1-5");
-  return Status::Ok();
+  return metrics::ResolveSweep(corruptions, severities).status().WithContext("probe");
 }
 
 StatusOr<StressTestResult> AverageStressResults(const std::vector<StressTestResult>& per_frame,
-                                                const std::vector<std::string>& corruptions) {
+                                                const metrics::SweepSpec& sweep) {
   if (per_frame.empty()) return InvalidArgumentError("no stress results to average");
   StressTestResult avg;
   const StressTestResult& first = per_frame.front();
@@ -133,7 +129,7 @@ StatusOr<StressTestResult> AverageStressResults(const std::vector<StressTestResu
         avg.cases[i].vs_ground_truth = Add(*avg.cases[i].vs_ground_truth, *r.cases[i].vs_ground_truth, w);
     }
   }
-  ASSIGN_OR_RETURN(avg.summary, SummarizeCases(avg.clean_score, corruptions, avg.cases, avg.against_ground_truth));
+  ASSIGN_OR_RETURN(avg.summary, SummarizeCases(avg.clean_score, sweep, avg.cases, avg.against_ground_truth));
   return avg;
 }
 
@@ -228,13 +224,13 @@ StatusOr<ProbeResult> LiveProbe::RunOnce() {
     return stop_;
   };
   std::vector<StressTestResult> per_frame;
-  std::vector<std::string> corruptions;
+  metrics::SweepSpec sweep;
   for (const Canary& c : *canaries) {
     StressTestSpec spec = base;
     spec.rgb = c.rgb;
     spec.ground_truth = c.ground_truth;
     if (Status s = ResolveStressSpec(&spec); !s.ok()) return fail(s.WithContext(c.path));
-    corruptions = spec.corruptions;
+    sweep = {spec.corruptions, spec.severities};
     auto r = RunStressTest(*engine_, spec);
     if (!r.ok()) return fail(r.status().WithContext("probe of " + c.path));
     // A reload between frames would mix models: start again next time.
@@ -242,7 +238,7 @@ StatusOr<ProbeResult> LiveProbe::RunOnce() {
       return fail(Status(StatusCode::kAborted, "the model changed during the probe run; results discarded"));
     per_frame.push_back(std::move(r).value());
   }
-  auto avg = AverageStressResults(per_frame, corruptions);
+  auto avg = AverageStressResults(per_frame, sweep);
   if (!avg.ok()) return fail(avg.status());
 
   auto out = std::make_shared<ProbeResult>();

@@ -1,6 +1,6 @@
 // LiveProbe: the continuous robustness probe. Every interval it runs a configured subset of
 // the KITTI-C corruptions over a folder of canary frames, through the same stress-test code
-// as the StressTest RPC (RunStressTest + SummarizeCases) but at the batcher's lowest
+// as the StressTest RPC (RunStressTest, over core/metrics/robustness_sweep) but at the batcher's lowest
 // priority (Priority::kProbe: one frame per forward pass, only when live traffic is quiet),
 // publishes mRR, mCE and per-corruption RR / CE as gauges, keeps the latest result for the
 // GetProbeResults RPC, and logs a warning when mRR falls below a threshold.
@@ -54,8 +54,9 @@ struct ProbeOptions {
   // Seed of the corruptions. Default: 42 (KITTI-C's).
   uint32_t seed = 42;
 
-  // INVALID_ARGUMENT for a negative interval, an unknown corruption, a severity outside 1-5
-  // or max_canary_frames < 1.
+  // INVALID_ARGUMENT for a negative interval, max_canary_frames < 1, or lists that
+  // metrics::ResolveSweep refuses (an unknown or repeated corruption, a severity outside 1-5
+  // or repeated), with the context "probe".
   Status Validate() const;
 };
 
@@ -113,10 +114,10 @@ class LiveProbe {
   std::thread thread_;
 };
 
-// Averages per-frame stress results of the same cases (same corruptions and severities, in
-// the same order) into one and scores it with SummarizeCases. INVALID_ARGUMENT for no
+// Averages per-frame stress results of the same cases (those of `sweep`, in
+// metrics::SweepCases order) into one and scores it with SummarizeCases. INVALID_ARGUMENT for no
 // results or results whose cases differ.
 StatusOr<StressTestResult> AverageStressResults(const std::vector<StressTestResult>& per_frame,
-                                                const std::vector<std::string>& corruptions);
+                                                const metrics::SweepSpec& sweep);
 
 }  // namespace scat::serve

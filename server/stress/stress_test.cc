@@ -4,14 +4,10 @@
 #include <deque>
 
 #include "core/corrupt/corruption.h"
+#include "core/metrics/robustness_sweep.h"
 
 namespace scat::serve {
 namespace {
-
-struct Case {
-  std::string corruption;
-  int severity;
-};
 
 FrameRequest BackgroundFrame(const cv::Mat& rgb, const StressTestSpec& spec) {
   FrameRequest r;
@@ -35,16 +31,9 @@ cv::Mat InverseDepth(const cv::Mat& depth) {
 Status ResolveStressSpec(StressTestSpec* spec) {
   if (spec->rgb.empty() || spec->rgb.type() != CV_8UC3)
     return InvalidArgumentError("stress test frame must be a non-empty 8-bit 3-channel image");
-  const auto& all = corrupt::ListCorruptions();
-  if (spec->corruptions.empty() || (spec->corruptions.size() == 1 && spec->corruptions[0] == "all")) {
-    spec->corruptions.clear();
-    for (const auto& c : all) spec->corruptions.push_back(c.name);
-  } else {
-    for (const auto& name : spec->corruptions) RETURN_IF_ERROR(corrupt::FindCorruption(name).status());
-  }
-  if (spec->severities.empty()) spec->severities = {1, 2, 3, 4, 5};
-  for (int s : spec->severities)
-    if (s < 1 || s > 5) return InvalidArgumentError("severity " + std::to_string(s) + " is outside 1-5");
+  ASSIGN_OR_RETURN(metrics::SweepSpec sweep, metrics::ResolveSweep(spec->corruptions, spec->severities));
+  spec->corruptions = std::move(sweep.corruptions);
+  spec->severities = std::move(sweep.severities);
   if (!spec->ground_truth.empty() &&
       (spec->ground_truth.type() != CV_32FC1 || spec->ground_truth.size() != spec->rgb.size()))
     return InvalidArgumentError("ground truth must be a depth map at the frame's size (" +
@@ -53,21 +42,15 @@ Status ResolveStressSpec(StressTestSpec* spec) {
 }
 
 StatusOr<metrics::RobustnessSummary> SummarizeCases(const metrics::SeverityScore& clean_score,
-                                                    const std::vector<std::string>& corruptions,
+                                                    const metrics::SweepSpec& sweep,
                                                     const std::vector<StressCaseResult>& cases,
                                                     bool against_ground_truth) {
-  std::vector<metrics::CorruptionScores> scores;
-  for (const auto& name : corruptions) {
-    metrics::CorruptionScores cs;
-    cs.corruption = name;
-    for (const auto& cr : cases) {
-      if (cr.corruption != name) continue;
-      const metrics::DepthErrors& e = against_ground_truth ? *cr.vs_ground_truth : cr.vs_clean;
-      cs.severities.push_back({e.abs_rel, e.a1});
-    }
-    scores.push_back(std::move(cs));
+  std::vector<metrics::SeverityScore> scores;
+  for (const auto& cr : cases) {
+    const metrics::DepthErrors& e = against_ground_truth ? *cr.vs_ground_truth : cr.vs_clean;
+    scores.push_back({e.abs_rel, e.a1});
   }
-  return metrics::ComputeRobustness(clean_score, scores);
+  return metrics::SummarizeSweep(clean_score, sweep, scores);
 }
 
 StatusOr<StressTestResult> RunStressTest(const DepthEngine& engine, const StressTestSpec& spec,
@@ -91,42 +74,41 @@ StatusOr<StressTestResult> RunStressTest(const DepthEngine& engine, const Stress
     result.clean_score = {e.abs_rel, e.a1};
   }
 
-  std::vector<Case> cases;
-  for (const auto& c : spec.corruptions)
-    for (int s : spec.severities) cases.push_back({c, s});
-  const int total = static_cast<int>(cases.size());
-
+  const metrics::SweepSpec sweep{spec.corruptions, spec.severities};
+  const std::vector<metrics::SweepCase> cases = metrics::SweepCases(sweep);
   corrupt::CorruptOptions copts;
   copts.seed = spec.seed;
   // Keep up to one batch of corrupted frames in the batcher while the next is corrupted.
-  const size_t window = 8;
   std::deque<PendingFrame> pending;
-  size_t next = 0;
-  while (result.cases.size() < cases.size()) {
-    while (next < cases.size() && pending.size() < window) {
-      ASSIGN_OR_RETURN(cv::Mat corrupted, corrupt::Corrupt(spec.rgb, cases[next].corruption, cases[next].severity, copts));
-      ASSIGN_OR_RETURN(PendingFrame p, engine.Submit(BackgroundFrame(corrupted, spec)));
-      pending.push_back(std::move(p));
-      ++next;
-    }
+  std::function<Status(size_t)> submit = [&](size_t i) -> Status {
+    ASSIGN_OR_RETURN(cv::Mat corrupted, corrupt::Corrupt(spec.rgb, cases[i].corruption, cases[i].severity, copts));
+    ASSIGN_OR_RETURN(PendingFrame p, engine.Submit(BackgroundFrame(corrupted, spec)));
+    pending.push_back(std::move(p));
+    return Status::Ok();
+  };
+  std::function<StatusOr<StressCaseResult>(size_t)> finish = [&](size_t i) -> StatusOr<StressCaseResult> {
     ASSIGN_OR_RETURN(FrameResult fr, engine.Finish(std::move(pending.front())));
     pending.pop_front();
-    const Case& c = cases[result.cases.size()];
     StressCaseResult cr;
-    cr.corruption = c.corruption;
-    cr.severity = c.severity;
+    cr.corruption = cases[i].corruption;
+    cr.severity = cases[i].severity;
     const cv::Mat inv = InverseDepth(fr.depth.depth);
     ASSIGN_OR_RETURN(cr.vs_clean, metrics::EvaluateDisparity(clean.depth.depth, inv, vs_clean_opts));
     if (result.against_ground_truth) {
       ASSIGN_OR_RETURN(metrics::DepthErrors e, metrics::EvaluateDisparity(spec.ground_truth, inv, vs_gt_opts));
       cr.vs_ground_truth = e;
     }
-    result.cases.push_back(cr);
-    if (progress) progress(static_cast<int>(result.cases.size()), total, cr);
-  }
+    return cr;
+  };
+  std::function<void(size_t, size_t, const StressCaseResult&)> report;
+  if (progress)
+    report = [&](size_t done, size_t total, const StressCaseResult& last) {
+      progress(static_cast<int>(done), static_cast<int>(total), last);
+    };
+  ASSIGN_OR_RETURN(result.cases, metrics::RunSweep(cases, 8, submit, finish, report));
 
   ASSIGN_OR_RETURN(result.summary,
-                   SummarizeCases(result.clean_score, spec.corruptions, result.cases, result.against_ground_truth));
+                   SummarizeCases(result.clean_score, sweep, result.cases, result.against_ground_truth));
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

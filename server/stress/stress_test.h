@@ -1,5 +1,6 @@
 // The on-request robustness stress test of one frame: the clean prediction, then every
-// (corruption, severity) asked for through the same batcher at background priority, each
+// (corruption, severity) asked for (metrics::RunSweep, the case loop scat-eval uses too)
+// through the same batcher at background priority, each
 // corrupted prediction scored against the clean prediction (and against ground truth when
 // given), and RoboDepth's DEE / CE / RR and mCE / mRR over the corruptions asked for.
 //
@@ -20,6 +21,7 @@
 
 #include "core/metrics/depth_errors.h"
 #include "core/metrics/robustness.h"
+#include "core/metrics/robustness_sweep.h"
 #include "server/engine/depth_engine.h"
 
 namespace scat::serve {
@@ -27,9 +29,11 @@ namespace scat::serve {
 struct StressTestSpec {
   cv::Mat rgb;           // the frame, 8-bit RGB
   cv::Mat ground_truth;  // CV_32FC1 metres at the frame's size, 0 = invalid; empty = none
-  // Corruption names; empty or {"all"} = all 18 (RoboDepth's order).
+  // Corruption names; empty or {"all"} = all 18. ResolveStressSpec applies the rules of
+  // every robustness sweep (core/metrics/robustness_sweep.h): each name once, run and
+  // reported in RoboDepth's Table 1 order.
   std::vector<std::string> corruptions;
-  // 1..5; empty = all five.
+  // 1..5, each once, in the order given; empty = all five.
   std::vector<int> severities;
   // Seed of the corruptions' random streams. Default: 42 (KITTI-C's).
   uint32_t seed = 42;
@@ -57,19 +61,19 @@ struct StressTestResult {
   double seconds = 0;
 };
 
-// Resolves "all", checks names and severities: INVALID_ARGUMENT naming the unknown
-// corruption or the severity outside 1-5; INVALID_ARGUMENT for a ground truth that is not
-// CV_32FC1 at the frame's size.
+// Resolves the corruptions and severities with metrics::ResolveSweep: INVALID_ARGUMENT
+// naming the unknown or repeated corruption or the severity outside 1-5 or repeated; also
+// INVALID_ARGUMENT for a ground truth that is not CV_32FC1 at the frame's size.
 Status ResolveStressSpec(StressTestSpec* spec);
 
 using StressProgressFn = std::function<void(int done, int total, const StressCaseResult& last)>;
 
-// RoboDepth's DEE / CE / RR and mCE / mRR of scored cases: per corruption of `corruptions`
-// (in that order) the cases' errors against ground truth when `against_ground_truth`, else
-// against the clean prediction. The one computation behind the StressTest RPC and the live
-// probe. INVALID_ARGUMENT (core/metrics) when a corruption has no case.
+// RoboDepth's DEE / CE / RR and mCE / mRR of the scored cases of `sweep` (in
+// metrics::SweepCases order): metrics::SummarizeSweep of the cases' errors against ground
+// truth when `against_ground_truth`, else against the clean prediction. INVALID_ARGUMENT
+// when the cases do not match the sweep.
 StatusOr<metrics::RobustnessSummary> SummarizeCases(const metrics::SeverityScore& clean_score,
-                                                    const std::vector<std::string>& corruptions,
+                                                    const metrics::SweepSpec& sweep,
                                                     const std::vector<StressCaseResult>& cases,
                                                     bool against_ground_truth);
 

@@ -14,6 +14,8 @@ DataLoader::DataLoader(std::shared_ptr<const MonoDataset> dataset, LoaderOptions
   options_.batch_size = std::max(1, options_.batch_size);
   options_.num_workers = std::max(1, options_.num_workers);
   options_.prefetch_batches = std::max(1, options_.prefetch_batches);
+  options_.world_size = std::max(1, options_.world_size);
+  options_.rank = std::clamp(options_.rank, 0, options_.world_size - 1);
 }
 
 DataLoader::~DataLoader() { Stop(); }
@@ -66,8 +68,12 @@ void DataLoader::Work() {
       k = next_claim_++;
       epoch = epoch_;
     }
-    const int64_t begin = k * options_.batch_size;
-    const int64_t end = std::min<int64_t>(begin + options_.batch_size, static_cast<int64_t>(order_.size()));
+    // This rank's slice of global batch k (the whole batch in one process).
+    const int64_t global_begin = k * options_.batch_size;
+    const int64_t global_end = std::min<int64_t>(global_begin + options_.batch_size, static_cast<int64_t>(order_.size()));
+    const int64_t slice = (global_end - global_begin) / options_.world_size;
+    const int64_t begin = global_begin + options_.rank * slice;
+    const int64_t end = options_.rank == options_.world_size - 1 ? global_end : begin + slice;
     std::vector<Sample> samples;
     StatusOr<Batch> batch = InvalidArgumentError("empty batch");
     Status error;

@@ -39,6 +39,12 @@ struct LoaderOptions {
   bool drop_last = true;
   // Seed of the shuffles. Default: 0.
   uint64_t seed = 0;
+  // Data-parallel training: batch_size is the global batch and this loader builds only
+  // rank's slice of each (samples [rank·b, rank·b + b) of it, b = batch_size / world_size;
+  // the last rank also takes any remainder). Every rank draws the same epoch order, so an
+  // epoch visits each sample once over all ranks. Default: rank 0 of 1 (the whole batch).
+  int rank = 0;
+  int world_size = 1;
 };
 
 class DataLoader {

@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
-#include <set>
 
 #include "core/io/image.h"
 #include "core/kitti/layout.h"
+#include "core/metrics/robustness_sweep.h"
 
 namespace scat::eval {
 namespace {
@@ -18,21 +18,6 @@ std::string Fixed(double v, int decimals) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
-}
-
-std::vector<std::string> SplitCommas(std::string_view s) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= s.size()) {
-    size_t end = s.find(',', start);
-    if (end == std::string_view::npos) end = s.size();
-    std::string item(s.substr(start, end - start));
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (!item.empty()) out.push_back(item);
-    start = end + 1;
-  }
-  return out;
 }
 
 // Table 1's short column names.
@@ -49,48 +34,6 @@ std::string ShortName(const std::string& corruption) {
 }
 
 }  // namespace
-
-StatusOr<std::vector<std::string>> ParseCorruptionList(std::string_view list) {
-  std::vector<std::string> out;
-  if (list.empty() || list == "all") {
-    for (const auto& c : corrupt::ListCorruptions()) out.push_back(c.name);
-    return out;
-  }
-  std::set<std::string> seen;
-  for (const std::string& name : SplitCommas(list)) {
-    ASSIGN_OR_RETURN(corrupt::CorruptionInfo info, corrupt::FindCorruption(name));
-    if (!seen.insert(info.name).second) return InvalidArgumentError("corruption '" + name + "' given twice");
-    out.push_back(info.name);
-  }
-  if (out.empty()) return InvalidArgumentError("no corruptions in '" + std::string(list) + "'");
-  return out;
-}
-
-StatusOr<std::vector<int>> ParseSeverityList(std::string_view list) {
-  if (list.empty() || list == "all") return std::vector<int>{1, 2, 3, 4, 5};
-  std::vector<int> out;
-  std::set<int> seen;
-  auto add = [&](int s) -> Status {
-    if (s < 1 || s > 5) return InvalidArgumentError("severity " + std::to_string(s) + " is outside 1-5");
-    if (!seen.insert(s).second) return InvalidArgumentError("severity " + std::to_string(s) + " given twice");
-    out.push_back(s);
-    return Status::Ok();
-  };
-  for (const std::string& item : SplitCommas(list)) {
-    int a = 0, b = 0;
-    char tail = 0;
-    if (std::sscanf(item.c_str(), "%d-%d%c", &a, &b, &tail) == 2) {
-      if (a > b) return InvalidArgumentError("severity range '" + item + "' is backwards");
-      for (int s = a; s <= b; ++s) RETURN_IF_ERROR(add(s));
-    } else if (std::sscanf(item.c_str(), "%d%c", &a, &tail) == 1) {
-      RETURN_IF_ERROR(add(a));
-    } else {
-      return InvalidArgumentError("cannot read severity '" + item + "' (use e.g. 1,3,5 or 1-5)");
-    }
-  }
-  if (out.empty()) return InvalidArgumentError("no severities in '" + std::string(list) + "'");
-  return out;
-}
 
 StatusOr<metrics::DeeTable> ReferenceFromReport(const nlohmann::json& report) {
   if (report.is_object() && report.contains("robustness")) return metrics::DeeTableFromJson(report["robustness"]);
@@ -133,22 +76,9 @@ StatusOr<RobustnessResult> EvaluateRobustness(const DisparityFn& predict, const 
                                               const std::vector<kitti::SplitEntry>& entries,
                                               const EvaluationOptions& options, const RobustnessOptions& r,
                                               const EvaluationResult* clean) {
-  std::vector<std::string> names = r.corruptions;
-  if (names.empty()) {
-    ASSIGN_OR_RETURN(names, ParseCorruptionList("all"));
-  }
-  for (const std::string& n : names) RETURN_IF_ERROR(corrupt::FindCorruption(n).status());
-  // Table 1's column order, whatever order they were asked in.
-  auto rank = [](const std::string& n) {
-    const auto& all = corrupt::ListCorruptions();
-    return std::find_if(all.begin(), all.end(), [&](const auto& c) { return c.name == n; }) - all.begin();
-  };
-  std::stable_sort(names.begin(), names.end(), [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
-  if (r.severities.empty()) return InvalidArgumentError("no severities to evaluate");
-  for (int s : r.severities)
-    if (s < 1 || s > 5) return InvalidArgumentError("severity " + std::to_string(s) + " is outside 1-5");
+  ASSIGN_OR_RETURN(metrics::SweepSpec spec, metrics::ResolveSweep(r.corruptions, r.severities));
   // Fail on a corruption the CE table lacks before spending minutes evaluating it.
-  for (const std::string& n : names)
+  for (const std::string& n : spec.corruptions)
     if (!r.reference.corruption.count(n))
       return InvalidArgumentError("corruption '" + n + "' is not in the CE reference table");
 
@@ -159,25 +89,27 @@ StatusOr<RobustnessResult> EvaluateRobustness(const DisparityFn& predict, const 
     ASSIGN_OR_RETURN(EvaluationResult c, EvaluateWith(predict, RawImages(data_root), data_root, entries, options));
     out.clean = c.mean;
   }
-  std::vector<metrics::CorruptionScores> scores;
-  for (const std::string& name : names) {
-    metrics::CorruptionScores cs;
-    cs.corruption = name;
-    for (int sev : r.severities) {
-      if (r.on_case) r.on_case(name, sev);
-      ImageFn images = r.kittic_dir.empty() ? CorruptedImages(data_root, name, sev, r)
-                                            : KittiCImages(r.kittic_dir, name, sev);
-      auto res = EvaluateWith(predict, images, data_root, entries, options);
-      if (!res.ok()) return res.status().WithContext(name + " severity " + std::to_string(sev));
-      out.cases.push_back({name, sev, res->mean});
-      out.kittic_abs_rel += res->mean.abs_rel;
-      cs.severities.push_back({res->mean.abs_rel, res->mean.a1});
-    }
-    scores.push_back(cs);
+  const std::vector<metrics::SweepCase> cases = metrics::SweepCases(spec);
+  std::function<Status(size_t)> start = [&](size_t i) {
+    if (r.on_case) r.on_case(cases[i].corruption, cases[i].severity);
+    return Status::Ok();
+  };
+  std::function<StatusOr<metrics::DepthErrors>(size_t)> finish = [&](size_t i) -> StatusOr<metrics::DepthErrors> {
+    const metrics::SweepCase& c = cases[i];
+    ImageFn images = r.kittic_dir.empty() ? CorruptedImages(data_root, c.corruption, c.severity, r)
+                                          : KittiCImages(r.kittic_dir, c.corruption, c.severity);
+    ASSIGN_OR_RETURN(EvaluationResult res, EvaluateWith(predict, images, data_root, entries, options));
+    return res.mean;
+  };
+  ASSIGN_OR_RETURN(std::vector<metrics::DepthErrors> errors, metrics::RunSweep(cases, 1, start, finish));
+  std::vector<metrics::SeverityScore> scores;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    out.cases.push_back({cases[i].corruption, cases[i].severity, errors[i]});
+    out.kittic_abs_rel += errors[i].abs_rel;
+    scores.push_back({errors[i].abs_rel, errors[i].a1});
   }
   out.kittic_abs_rel /= double(out.cases.size());
-  ASSIGN_OR_RETURN(out.summary,
-                   metrics::ComputeRobustness({out.clean.abs_rel, out.clean.a1}, scores, r.reference));
+  ASSIGN_OR_RETURN(out.summary, metrics::SummarizeSweep({out.clean.abs_rel, out.clean.a1}, spec, scores, r.reference));
   return out;
 }
 

@@ -14,7 +14,7 @@
 
 #include <memory>
 #include <string>
-#include <string_view>
+#include <functional>
 #include <vector>
 
 #include "core/corrupt/corruption.h"
@@ -24,10 +24,11 @@
 namespace scat::eval {
 
 struct RobustnessOptions {
-  // Corruption names; evaluated and reported in RoboDepth's Table 1 order whatever the
-  // order given. Default: empty = all 18.
+  // Corruption names (metrics::ParseCorruptionList reads the command line's text); resolved
+  // by metrics::ResolveSweep, the rules every robustness sweep follows: evaluated and
+  // reported in RoboDepth's Table 1 order, each once. Default: empty = all 18.
   std::vector<std::string> corruptions;
-  // Severities (1-5) averaged per corruption. Default: 1..5.
+  // Severities (1-5, each once) averaged per corruption; empty = 1..5. Default: 1..5.
   std::vector<int> severities = {1, 2, 3, 4, 5};
   // A KITTI-C folder to read corrupted images from. Default: empty (corrupt on the fly).
   std::string kittic_dir;
@@ -69,13 +70,6 @@ struct RobustnessResult {
   std::string ToMarkdown(const std::string& name = "model") const;
 };
 
-// "all" (or empty) -> the 18 names in Table 1 order; otherwise a comma-separated list, each
-// checked with corrupt::FindCorruption (INVALID_ARGUMENT naming the unknown one and the
-// known ones), duplicates refused.
-StatusOr<std::vector<std::string>> ParseCorruptionList(std::string_view list);
-// "1,2,3" or "1-5" or "all"; INVALID_ARGUMENT outside 1-5 or for duplicates.
-StatusOr<std::vector<int>> ParseSeverityList(std::string_view list);
-
 // The reference DEE table of an earlier report: either RobustnessResult::ToJson() itself or
 // an object holding it under "robustness" (scat-eval's --json file). Errors as DeeTableFromJson.
 StatusOr<metrics::DeeTable> ReferenceFromReport(const nlohmann::json& report);
@@ -86,10 +80,11 @@ ImageFn CorruptedImages(const std::string& data_root, const std::string& corrupt
 // <kittic_dir>/<corruption>/<severity>/<folder>/image_0x/data/%010d.png; NOT_FOUND naming it.
 ImageFn KittiCImages(const std::string& kittic_dir, const std::string& corruption, int severity);
 
-// Evaluates every case with `predict`. `clean` is the clean evaluation when the caller has it
-// already; otherwise (null) it is computed here. Errors as EvaluateWith and ComputeRobustness
-// (e.g. a corruption missing from the reference table), plus INVALID_ARGUMENT for an unknown
-// corruption or a severity outside 1-5.
+// Evaluates every case with `predict`, through metrics::RunSweep and SummarizeSweep (the
+// loop and summary the StressTest RPC and the live probe use). `clean` is the clean
+// evaluation when the caller has it already; otherwise (null) it is computed here. Errors as EvaluateWith and ComputeRobustness
+// (e.g. a corruption missing from the reference table) and ResolveSweep (an unknown or
+// repeated corruption, a severity outside 1-5 or repeated); a case's error names the case.
 StatusOr<RobustnessResult> EvaluateRobustness(const DisparityFn& predict, const std::string& data_root,
                                               const std::vector<kitti::SplitEntry>& entries,
                                               const EvaluationOptions& options,

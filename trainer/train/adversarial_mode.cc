@@ -123,7 +123,7 @@ class AdversarialMode : public TrainingMode {
       if (c_.config.stereo_warmup_steps > 0) stats.extra["stereo_warmup"] = stereo_warmup ? 1.0 : 0.0;
       auto clean = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
                                          stereo_warmup);
-      const double loss_clean = clean.loss.total.item<double>();
+      ASSIGN_OR_RETURN(const double loss_clean, MeanOverRanks(c_, clean.loss.total.item<double>()));
       const bool probing = c_.config.random_probe_every_steps > 0 && (step_ + 1) % c_.config.random_probe_every_steps == 0;
       const double clean_photometric = probing ? MeanMinReprojection(clean.loss) : 0.0;
       stats.forward_s = SecondsSince(t0);
@@ -136,7 +136,8 @@ class AdversarialMode : public TrainingMode {
         ASSIGN_OR_RETURN(stats.extra["probe_clean_abs_rel"], adv::BatchAbsRel(clean.disparities[0], batch.depth_gt));
       }
       clean = {};
-      const adv::GradientList g_clean = Gradients(theta_);
+      adv::GradientList g_clean = Gradients(theta_);
+      if (c_.collective) RETURN_IF_ERROR(c_.collective->Average(g_clean));
       adam_.zero_grad();
       generator_adam_.zero_grad();
       stats.backward_s = SecondsSince(t1);
@@ -147,7 +148,7 @@ class AdversarialMode : public TrainingMode {
       torch::Tensor perturbed = Perturb(batch.frames_aug, &from_current, &delta_rms);
       auto adversarial = SelfSupervisedForward(c_.depth, c_.pose, perturbed, batch, c_.frame_ids, loss_options_, format_,
                                                stereo_warmup);
-      const double loss_adv = adversarial.loss.total.item<double>();
+      ASSIGN_OR_RETURN(const double loss_adv, MeanOverRanks(c_, adversarial.loss.total.item<double>()));
       if (probing && c_.config.probe_depth_error) {
         ASSIGN_OR_RETURN(stats.extra["probe_generator_abs_rel"], adv::BatchAbsRel(adversarial.disparities[0], batch.depth_gt));
       }
@@ -161,6 +162,7 @@ class AdversarialMode : public TrainingMode {
       adversarial = {};
       perturbed = torch::Tensor();
       adv::GradientList g_adv = Gradients(theta_);
+      if (c_.collective) RETURN_IF_ERROR(c_.collective->Average(g_adv));
       stats.backward_s += SecondsSince(t3);
       if (probing) {
         const auto tp = std::chrono::steady_clock::now();
@@ -196,6 +198,7 @@ class AdversarialMode : public TrainingMode {
         for (size_t i = 0; i < theta_.size(); ++i) theta_[i].mutable_grad() = g_clean[i].add(g_adv[i], w);
       }
       adam_.step();
+      RETURN_IF_ERROR(AverageGeneratorGradients(&from_current));
       if (from_current > 0) {
         torch::NoGradGuard no_grad;
         for (auto& p : generator_->parameters()) {
@@ -279,6 +282,7 @@ class AdversarialMode : public TrainingMode {
     stats.backward_s = SecondsSince(t1);
     const auto t2 = std::chrono::steady_clock::now();
     DropGradients(*c_.depth);
+    RETURN_IF_ERROR(AverageGradientsOverRanks(c_, theta_));
     adam_.step();
     ++step_;
     stats.optimizer_s = SecondsSince(t2);
@@ -289,6 +293,22 @@ class AdversarialMode : public TrainingMode {
       stats.extra["identity_fraction_" + std::to_string(s)] = clean.loss.scales[s].identity_fraction;
     }
     return stats;
+  }
+
+  // Data-parallel: the generator's gradients averaged over the ranks (a rank whose slice had
+  // no sample from the current generator contributes zeros), and *from_current the count
+  // over all ranks, so that every rank steps the generator when one process would.
+  Status AverageGeneratorGradients(int* from_current) {
+    if (!c_.collective) return Status::Ok();
+    ASSIGN_OR_RETURN(const double mean_count, c_.collective->Mean(static_cast<double>(*from_current)));
+    *from_current = static_cast<int>(std::lround(mean_count * c_.collective->world_size()));
+    if (*from_current == 0) return Status::Ok();
+    std::vector<torch::Tensor> grads;
+    for (auto& p : generator_->parameters()) {
+      if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+      grads.push_back(p.grad());
+    }
+    return c_.collective->Average(grads);
   }
 
   // The adversarial weight: scat.adversarial_weight, ramped linearly over scat.ramp_steps
@@ -386,15 +406,20 @@ class AdversarialMode : public TrainingMode {
 
   torch::Tensor PerturbFrames(const torch::Tensor& inputs, int* from_current, double* delta_rms) {
     const int64_t B = inputs.size(0), F = inputs.size(1);
-    std::vector<int> owner(static_cast<size_t>(B), -1);  // -1: current generator
+    // Owners are drawn for the global batch, the same draws on every rank (same RNG state,
+    // same history), and this rank keeps its slice: the assignment one process would make.
+    const int64_t G = std::max<int64_t>(c_.global_batch, B);
+    const int64_t offset = G > B ? c_.batch_offset : 0;
+    std::vector<int> global_owner(static_cast<size_t>(G), -1);  // -1: current generator
     if (parts_.buffer && history_.size() > 0) {
       const auto picks = history_.Sample(c_.config.buffer_samples);
-      const int64_t n_hist = std::min<int64_t>(B - 1, std::llround(static_cast<double>(B) * c_.config.history_fraction));
+      const int64_t n_hist = std::min<int64_t>(G - 1, std::llround(static_cast<double>(G) * c_.config.history_fraction));
       if (!picks.empty() && n_hist > 0) {
-        const auto perm = torch::randperm(B, torch::kLong);
-        for (int64_t i = 0; i < n_hist; ++i) owner[perm[i].item<int64_t>()] = static_cast<int>(picks[i % picks.size()]);
+        const auto perm = torch::randperm(G, torch::kLong);
+        for (int64_t i = 0; i < n_hist; ++i) global_owner[perm[i].item<int64_t>()] = static_cast<int>(picks[i % picks.size()]);
       }
     }
+    const std::vector<int> owner(global_owner.begin() + offset, global_owner.begin() + offset + B);
     std::vector<int> groups = {-1};
     for (int o : owner) {
       if (std::find(groups.begin(), groups.end(), o) == groups.end()) groups.push_back(o);

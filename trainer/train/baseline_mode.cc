@@ -17,7 +17,8 @@ class BaselineMode : public TrainingMode {
         name_(c_.config.mode),
         loss_options_(LossOptionsOf(c_.config)),
         format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
-        adam_(NetworkParameters(c_.depth, c_.pose), torch::optim::AdamOptions(c_.config.learning_rate)) {
+        params_(NetworkParameters(c_.depth, c_.pose)),
+        adam_(params_, torch::optim::AdamOptions(c_.config.learning_rate)) {
     if (c_.config.channels_last) {
       ToChannelsLast(*c_.depth);
       if (c_.pose) ToChannelsLast(*c_.pose);
@@ -37,7 +38,8 @@ class BaselineMode : public TrainingMode {
       auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
                                        stereo_warmup);
       stats.forward_s = SecondsSince(t0);
-      stats.loss = out.loss.total.item<double>();
+      // Over all ranks, so that every rank skips a non-finite step together.
+      ASSIGN_OR_RETURN(stats.loss, MeanOverRanks(c_, out.loss.total.item<double>()));
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
       auto t1 = std::chrono::steady_clock::now();
       adam_.zero_grad();
@@ -45,6 +47,7 @@ class BaselineMode : public TrainingMode {
       stats.backward_s = SecondsSince(t1);
       auto t2 = std::chrono::steady_clock::now();
       if (depth_frozen) DropGradients(*c_.depth);
+      RETURN_IF_ERROR(AverageGradientsOverRanks(c_, params_));
       adam_.step();
       ++steps_;
       stats.optimizer_s = SecondsSince(t2);
@@ -68,6 +71,7 @@ class BaselineMode : public TrainingMode {
   std::string name_;  // baseline, or da (the same step on corrupted inputs)
   loss::MonodepthLossOptions loss_options_;
   torch::MemoryFormat format_;
+  std::vector<torch::Tensor> params_;  // depth and pose networks
   torch::optim::Adam adam_;
   int64_t steps_ = 0;  // steps taken by this mode (train.freeze_depth_steps, train.stereo_warmup_steps)
 };

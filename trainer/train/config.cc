@@ -103,7 +103,7 @@ const std::vector<Binding>& Bindings() {
       Bind("augment.noise_prob", &TrainConfig::noise_prob, "probability of additive Gaussian noise"),
       Bind("augment.noise_std_max", &TrainConfig::noise_std_max, "largest noise sigma (of 1)"),
       Bind("da.corruptions", &TrainConfig::da_corruptions, "mode da: corruptions drawn per sample, 'all' or a comma list of KITTI-C names"),
-      Bind("da.severities", &TrainConfig::da_severities, "mode da: severities drawn per sample (comma list of 1-5)"),
+      Bind("da.severities", &TrainConfig::da_severities, "mode da: severities drawn per sample (as scat-eval --severities: 'all', '1-5', '1,3,5')"),
       Bind("da.probability", &TrainConfig::da_probability, "mode da: probability that a sample's inputs are corrupted"),
       Bind("scat.epsilon", &TrainConfig::epsilon, "L2 norm of the adversarial perturbation per frame at 640x192x3 (scaled by sqrt(pixels/122880))"),
       Bind("scat.kappa", &TrainConfig::scat_kappa, "mode scat with scat.sdn: skip-connection scale of the depth decoder"),
@@ -129,6 +129,9 @@ const std::vector<Binding>& Bindings() {
       Bind("output.log_every_steps", &TrainConfig::log_every_steps, "steps between progress lines and log.jsonl entries"),
       Bind("output.best_metric", &TrainConfig::best_metric, "validation metric that picks best.ckpt: abs_rel sq_rel rmse rmse_log (lower) or a1 a2 a3 (higher)"),
       Bind("output.plot", &TrainConfig::plot, "draw loss.png at the end"),
+      Bind("dist.timeout_seconds", &TrainConfig::dist_timeout_seconds, "data-parallel runs (RANK/WORLD_SIZE or --nproc): how long a rank waits for its peers to meet and for each collective (rank 0's validation included) before it fails with UNAVAILABLE"),
+      Bind("dist.bucket_mb", &TrainConfig::dist_bucket_mb, "data-parallel runs: gradients are averaged over the ranks in flat buckets of about this many MiB (one Gloo all-reduce each)"),
+      Bind("dist.check_every_steps", &TrainConfig::dist_check_every_steps, "data-parallel runs: compare the ranks' weights (sum and sum of squares) every this many steps and stop with INTERNAL if they differ; 0 = never"),
   };
   return *table;
 }
@@ -300,6 +303,9 @@ Status LoadConfigFile(TrainConfig* config, const std::string& path) {
 
 Status ValidateConfig(const TrainConfig& c) {
   auto bad = [](const std::string& m) { return InvalidArgumentError(m); };
+  if (c.dist_timeout_seconds < 1) return bad("dist.timeout_seconds must be at least 1");
+  if (c.dist_bucket_mb < 1) return bad("dist.bucket_mb must be at least 1");
+  if (c.dist_check_every_steps < 0) return bad("dist.check_every_steps must not be negative");
   if (c.width < 64 || c.width % 32 != 0 || c.height < 64 || c.height % 32 != 0) {
     return bad("model.width and model.height must be multiples of 32, at least 64 (got " + std::to_string(c.width) + "x" +
                std::to_string(c.height) + ")");

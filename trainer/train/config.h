@@ -120,6 +120,11 @@ struct TrainConfig {
   int log_every_steps = 10;
   std::string best_metric = "abs_rel";  // abs_rel sq_rel rmse rmse_log (lower) | a1 a2 a3 (higher)
   bool plot = true;
+
+  // dist.* (data-parallel training; the ranks come from RANK / WORLD_SIZE, distributed.h)
+  int dist_timeout_seconds = 600;  // a rank waits this long for its peers and each collective
+  int dist_bucket_mb = 25;         // gradients are averaged in flat buckets of this many MiB
+  int dist_check_every_steps = 100;  // compare the replicas' weights every this many steps; 0 = never
 };
 
 enum class OptionType { kInt, kDouble, kBool, kString };

@@ -25,6 +25,7 @@
 #include "core/util/status.h"
 #include "trainer/data/dataset.h"
 #include "trainer/train/config.h"
+#include "trainer/train/distributed.h"
 
 namespace scat::train {
 
@@ -34,6 +35,13 @@ struct ModeContext {
   TrainConfig config;
   std::vector<int> frame_ids;
   torch::Device device = torch::kCPU;
+  // Data-parallel training (distributed.h): the ranks' process group, null in one process.
+  // A mode averages its gradients (and reports losses) over the ranks before it steps, so
+  // every rank takes the step one process would take on the global batch.
+  std::shared_ptr<Collective> collective;
+  // The global batch and where this rank's slice of it starts (0 in one process).
+  int64_t global_batch = 0;
+  int64_t batch_offset = 0;
 };
 
 // Scalars a step reports. `loss` is the objective θ minimised; times are seconds.
@@ -73,6 +81,17 @@ void PrepareDepthNetwork(DepthNet& depth, const TrainConfig& config, bool frozen
 // moments alone (train.freeze_depth_steps).
 inline void DropGradients(torch::nn::Module& m) {
   for (auto& p : m.parameters()) p.mutable_grad().reset();
+}
+
+// The mean of a step's scalar over the ranks; `value` itself in one process.
+inline StatusOr<double> MeanOverRanks(const ModeContext& c, double value) {
+  if (!c.collective) return value;
+  return c.collective->Mean(value);
+}
+
+// Averages the defined gradients of `params` over the ranks; nothing in one process.
+inline Status AverageGradientsOverRanks(const ModeContext& c, const std::vector<torch::Tensor>& params) {
+  return c.collective ? c.collective->AverageGradients(params) : Status::Ok();
 }
 
 // Wall seconds since t (the steps' timings).

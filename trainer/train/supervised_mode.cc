@@ -40,7 +40,8 @@ class SupervisedMode : public TrainingMode {
         format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
         pose_(c_.config.pose_weight > 0 || !c_.config.aux_root.empty() ? c_.pose : PoseNet(nullptr)),
         aux_options_(LossOptionsOf(c_.config)),
-        adam_(NetworkParameters(c_.depth, pose_), torch::optim::AdamOptions(c_.config.learning_rate)) {
+        params_(NetworkParameters(c_.depth, pose_)),
+        adam_(params_, torch::optim::AdamOptions(c_.config.learning_rate)) {
     if (c_.config.channels_last) {
       ToChannelsLast(*c_.depth);
       if (pose_) ToChannelsLast(*pose_);
@@ -71,7 +72,7 @@ class SupervisedMode : public TrainingMode {
         if (!aux.loss.scales.empty()) stats.extra["aux_identity_fraction_0"] = aux.loss.scales[0].identity_fraction;
         total = total + c_.config.aux_weight * aux.loss.total;
       }
-      stats.loss = total.item<double>();
+      ASSIGN_OR_RETURN(stats.loss, MeanOverRanks(c_, total.item<double>()));
       stats.forward_s = SecondsSince(t0);
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
       const auto t1 = std::chrono::steady_clock::now();
@@ -80,6 +81,7 @@ class SupervisedMode : public TrainingMode {
       stats.backward_s = SecondsSince(t1);
       const auto t2 = std::chrono::steady_clock::now();
       if (depth_frozen) DropGradients(*c_.depth);
+      RETURN_IF_ERROR(AverageGradientsOverRanks(c_, params_));
       adam_.step();
       ++steps_;
       stats.optimizer_s = SecondsSince(t2);
@@ -140,6 +142,7 @@ class SupervisedMode : public TrainingMode {
   torch::MemoryFormat format_;
   PoseNet pose_;  // the context's pose network with loss.pose_weight > 0 or data.aux_root, else empty
   loss::MonodepthLossOptions aux_options_;
+  std::vector<torch::Tensor> params_;  // depth and (when trained) pose networks
   torch::optim::Adam adam_;
   int64_t steps_ = 0;  // steps taken by this mode (train.freeze_depth_steps)
 };

@@ -9,15 +9,14 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 
 #include "core/checkpoint/model_checkpoint.h"
-#include "core/corrupt/corruption.h"
 #include "core/checkpoint/module_state.h"
 #include "core/estimator/depth_estimator.h"
 #include "core/estimator/depth_model.h"
 #include "core/io/file.h"
 #include "core/kitti/split.h"
+#include "core/metrics/robustness_sweep.h"
 #include "core/util/threads.h"
 
 namespace scat::train {
@@ -68,39 +67,16 @@ void SetRngState(const torch::Tensor& state) {
   gen.set_state(state);
 }
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    item.erase(0, item.find_first_not_of(' '));
-    item.erase(item.find_last_not_of(' ') + 1);
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 // da.* → the dataset's input corruption. INVALID_ARGUMENT naming a bad corruption or severity.
 StatusOr<InputCorruption> InputCorruptionOf(const TrainConfig& c) {
   InputCorruption ic;
   ic.probability = c.da_probability;
-  if (c.da_corruptions == "all") {
-    for (const auto& info : corrupt::ListCorruptions()) ic.names.push_back(info.name);
-  } else {
-    for (const auto& name : SplitList(c.da_corruptions)) {
-      ASSIGN_OR_RETURN(auto info, corrupt::FindCorruption(name));
-      ic.names.push_back(info.name);
-    }
-  }
-  if (ic.names.empty()) return InvalidArgumentError("da.corruptions names no corruption");
-  ic.severities.clear();
-  for (const auto& text : SplitList(c.da_severities)) {
-    char* end = nullptr;
-    const long v = std::strtol(text.c_str(), &end, 10);
-    if (*end != '\0' || v < 1 || v > 5) return InvalidArgumentError("da.severities: '" + text + "' is not a severity 1-5");
-    ic.severities.push_back(static_cast<int>(v));
-  }
-  if (ic.severities.empty()) return InvalidArgumentError("da.severities names no severity");
+  auto names = metrics::ParseCorruptionList(c.da_corruptions);
+  if (!names.ok()) return names.status().WithContext("da.corruptions");
+  auto severities = metrics::ParseSeverityList(c.da_severities);
+  if (!severities.ok()) return severities.status().WithContext("da.severities");
+  ic.names = std::move(*names);
+  ic.severities = std::move(*severities);
   return ic;
 }
 
@@ -112,6 +88,14 @@ NamedTensors Detached(const NamedTensors& in) {
 }
 
 }  // namespace
+
+std::vector<torch::Tensor> Trainer::Buffers() const {
+  std::vector<torch::Tensor> out = depth_->buffers();
+  if (pose_) {
+    for (const auto& b : pose_->buffers()) out.push_back(b);
+  }
+  return out;
+}
 
 std::string Trainer::Path(const std::string& name) const { return (fs::path(config_.output_dir) / name).string(); }
 
@@ -125,11 +109,22 @@ int64_t Trainer::total_steps() const {
   return t;
 }
 
-StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
+StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config, const DistributedOptions& dist) {
   RETURN_IF_ERROR(ValidateConfig(config));
   if (config.data_root.empty()) return InvalidArgumentError("data.root is not set (--data DIR or --set data.root=DIR)");
+  if (dist.world_size > 1 && config.batch_size % dist.world_size != 0) {
+    return InvalidArgumentError("train.batch_size " + std::to_string(config.batch_size) + " (the global batch) does not divide among " +
+                                std::to_string(dist.world_size) + " ranks");
+  }
   std::unique_ptr<Trainer> t(new Trainer());
   t->config_ = config;
+  if (dist.world_size > 1) {
+    DistributedOptions o = dist;
+    o.timeout = std::chrono::seconds(config.dist_timeout_seconds);
+    o.bucket_bytes = int64_t{config.dist_bucket_mb} << 20;
+    spdlog::info("rank {} of {}: meeting the others at {}:{}", o.rank, o.world_size, o.master_addr, o.master_port);
+    ASSIGN_OR_RETURN(t->collective_, Collective::Connect(o));
+  }
   ASSIGN_OR_RETURN(t->frame_ids_, ParseFrameIds(config.frame_ids));
   ASSIGN_OR_RETURN(t->device_, ParseDevice(config.device));
   const int threads = ConfigureTorchThreads(config.threads);
@@ -211,6 +206,14 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   }
   t->depth_->to(t->device_);
   if (t->pose_) t->pose_->to(t->device_);
+  if (t->collective_) {  // every rank starts from rank 0's weights and batch-norm statistics
+    std::vector<torch::Tensor> state = t->depth_->parameters();
+    if (t->pose_) {
+      for (const auto& p : t->pose_->parameters()) state.push_back(p);
+    }
+    for (const auto& b : t->Buffers()) state.push_back(b);
+    RETURN_IF_ERROR(t->collective_->Broadcast(state));
+  }
 
   ModeContext ctx;
   ctx.depth = t->depth_;
@@ -218,6 +221,9 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   ctx.config = config;
   ctx.frame_ids = t->frame_ids_;
   ctx.device = t->device_;
+  ctx.collective = t->collective_;
+  ctx.global_batch = config.batch_size;
+  ctx.batch_offset = t->collective_ ? t->collective_->rank() * (config.batch_size / t->collective_->world_size()) : 0;
   ASSIGN_OR_RETURN(t->mode_, MakeTrainingMode(std::move(ctx)));
 
   DatasetOptions dopt;
@@ -268,6 +274,10 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config) {
   lopt.num_workers = config.num_workers;
   lopt.prefetch_batches = config.prefetch_batches;
   lopt.seed = static_cast<uint64_t>(config.seed);
+  if (t->collective_) {
+    lopt.rank = t->collective_->rank();
+    lopt.world_size = t->collective_->world_size();
+  }
   if (t->aux_) {
     LoaderOptions alopt = lopt;
     alopt.seed = lopt.seed + 1;
@@ -329,7 +339,7 @@ Checkpoint Trainer::Snapshot() const {
 
 Status Trainer::SaveLast() {
   if (saved_step_ == global_step_ && saved_epoch_ == epoch_) return Status::Ok();  // already on disk
-  RETURN_IF_ERROR(WriteCheckpoint(Path("last.ckpt"), Snapshot()));
+  if (lead()) RETURN_IF_ERROR(WriteCheckpoint(Path("last.ckpt"), Snapshot()));
   saved_step_ = global_step_;
   saved_epoch_ = epoch_;
   saved_at_ = std::chrono::steady_clock::now();
@@ -392,14 +402,30 @@ StatusOr<std::optional<metrics::DepthErrors>> Trainer::Validate() {
 }
 
 StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
-  std::error_code ec;
-  fs::create_directories(config_.output_dir, ec);
-  if (ec) return InternalError("cannot create " + config_.output_dir + ": " + ec.message());
-  if (resumed_from_step_ < 0 && FileExists(Path("last.ckpt"))) {
-    return FailedPreconditionError(config_.output_dir + " already holds a run (last.ckpt): resume it with --resume or choose another output.dir");
+  // Rank 0 (or the only process) prepares the run folder; the ranks then agree to start.
+  std::optional<JsonlLog> log;
+  Status start = Status::Ok();
+  if (lead()) {
+    start = [&]() -> Status {
+      std::error_code ec;
+      fs::create_directories(config_.output_dir, ec);
+      if (ec) return InternalError("cannot create " + config_.output_dir + ": " + ec.message());
+      if (resumed_from_step_ < 0 && FileExists(Path("last.ckpt"))) {
+        return FailedPreconditionError(config_.output_dir +
+                                       " already holds a run (last.ckpt): resume it with --resume or choose another output.dir");
+      }
+      RETURN_IF_ERROR(WriteFileAtomic(Path("config.yaml"), ConfigToYaml(config_)));
+      ASSIGN_OR_RETURN(auto opened, JsonlLog::Open(Path("log.jsonl"), std::max<int64_t>(resumed_from_step_, 0)));
+      log.emplace(std::move(opened));
+      return Status::Ok();
+    }();
   }
-  RETURN_IF_ERROR(WriteFileAtomic(Path("config.yaml"), ConfigToYaml(config_)));
-  ASSIGN_OR_RETURN(auto log, JsonlLog::Open(Path("log.jsonl"), std::max<int64_t>(resumed_from_step_, 0)));
+  if (collective_) {
+    ASSIGN_OR_RETURN(const bool failed, collective_->Any(!start.ok()));
+    if (failed && start.ok()) return Status(StatusCode::kAborted, "rank 0 could not start the run (see its log)");
+  }
+  RETURN_IF_ERROR(start);
+  auto append = [&](const nlohmann::json& rec) { return log ? log->Append(rec) : Status::Ok(); };
 
   const bool tty = ::isatty(2) == 1;
   const int64_t total = total_steps();
@@ -413,6 +439,7 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
   int64_t validated_at = -1;
 
   auto validate = [&]() -> Status {
+    if (!lead()) return Status::Ok();  // rank 0 validates; the others wait at the next step
     ASSIGN_OR_RETURN(auto errors, Validate());
     validated_at = global_step_;
     if (!errors) return Status::Ok();
@@ -420,7 +447,7 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
     nlohmann::json rec = {{"step", global_step_}, {"epoch", epoch_}};
     const nlohmann::json values = eval::ErrorsToJson(*errors);
     for (const auto& [k, v] : values.items()) rec["val_" + k] = v;
-    RETURN_IF_ERROR(log.Append(rec));
+    RETURN_IF_ERROR(append(rec));
     const double value = Metric(*errors, config_.best_metric);
     spdlog::info("validation at step {}: abs_rel {:.4f} sq_rel {:.4f} rmse {:.3f} a1 {:.4f}", global_step_, errors->abs_rel,
                  errors->sq_rel, errors->rmse, errors->a1);
@@ -453,6 +480,8 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
         batch.aux = std::make_shared<Batch>(device_.is_cpu() ? std::move(aux) : aux.To(device_));
       }
       ASSIGN_OR_RETURN(auto stats, mode_->Step(batch));
+      // Batch norm's running statistics follow rank 0's, as PyTorch DDP's broadcast_buffers.
+      if (collective_) RETURN_IF_ERROR(collective_->Broadcast(Buffers()));
       ++batch_;
       ++global_step_;
       window_wait += wait;
@@ -481,19 +510,35 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
         for (const auto& [k, v] : stats.extra) r.extra[k] = v;
         const double eta = run_s / static_cast<double>(global_step_ - first_step) * static_cast<double>(total - global_step_);
         const std::string line = ProgressLine(r, total, eta);
-        if (tty) {
+        if (!lead()) {
+        } else if (tty) {
           std::fprintf(stderr, "\r%s", line.c_str());
           if (last_step) std::fprintf(stderr, "\n");
         } else {
           std::fprintf(stderr, "%s\n", line.c_str());
         }
         std::fflush(stderr);
-        RETURN_IF_ERROR(log.Append(r.ToJson()));
+        RETURN_IF_ERROR(append(r.ToJson()));
         window_start = now;
         window_wait = window_fwd = window_bwd = window_opt = window_loss = 0;
         window_steps = 0;
       }
-      const bool interrupted = stop != nullptr && stop->load();
+      bool interrupted = stop != nullptr && stop->load();
+      bool time_up = config_.time_limit_minutes > 0 &&
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count() >
+                         60.0 * config_.time_limit_minutes;
+      if (collective_) {  // the ranks stop together, at the same step
+        ASSIGN_OR_RETURN(interrupted, collective_->Any(interrupted));
+        ASSIGN_OR_RETURN(time_up, collective_->Any(time_up));
+        if (config_.dist_check_every_steps > 0 && global_step_ % config_.dist_check_every_steps == 0) {
+          std::vector<torch::Tensor> weights = depth_->parameters();
+          if (pose_) {
+            for (const auto& p : pose_->parameters()) weights.push_back(p);
+          }
+          ASSIGN_OR_RETURN(const bool same, collective_->Identical(weights));
+          if (!same) return InternalError("the ranks' weights differ at step " + std::to_string(global_step_));
+        }
+      }
       if ((config_.checkpoint_every_steps > 0 && global_step_ % config_.checkpoint_every_steps == 0) || interrupted) {
         RETURN_IF_ERROR(SaveLast());
       }
@@ -504,9 +549,7 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
         done = true;
         break;
       }
-      if (last_step || (config_.time_limit_minutes > 0 &&
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count() >
-                            60.0 * config_.time_limit_minutes)) {
+      if (last_step || time_up) {
         if (!last_step) spdlog::info("time limit of {} min reached at step {}", config_.time_limit_minutes, global_step_);
         done = true;
         break;
@@ -528,8 +571,8 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
   if (!summary.interrupted) {
     if (validated_at != global_step_) RETURN_IF_ERROR(validate());
     RETURN_IF_ERROR(SaveLast());
-    RETURN_IF_ERROR(mode_->Finish(config_.output_dir));
-    if (config_.plot) {
+    if (lead()) RETURN_IF_ERROR(mode_->Finish(config_.output_dir));
+    if (config_.plot && lead()) {
       ASSIGN_OR_RETURN(auto records, ReadJsonl(Path("log.jsonl")));
       Status s = WriteLossPlot(Path("loss.png"), records, config_.mode + " training loss");
       if (!s.ok()) spdlog::warn("no loss plot: {}", s.ToString());

@@ -11,6 +11,11 @@
 //                    at each epoch end; validation at each epoch end (best.ckpt by
 //                    output.best_metric); *stop (Ctrl-C) saves last.ckpt and returns
 //
+// Data-parallel (distributed.h): every rank runs the same steps on its slice of each global
+// batch with gradients averaged over the ranks; rank 0 alone writes the run folder, logs and
+// validates; a stop (Ctrl-C, SIGTERM, the time limit) on any rank stops all of them at the
+// same step; a resumed run continues from the same last.ckpt on every rank.
+//
 // Run folder (output.dir): last.ckpt (model + "train." state), best.ckpt (model + its
 // validation scores), log.jsonl, loss.png, config.yaml, and for ada/scat grad_cos.json and
 // grad_cos.png (the gradient-cosine histogram). Every file is written atomically.
@@ -30,6 +35,7 @@
 #include "trainer/data/loader.h"
 #include "trainer/eval/evaluator.h"
 #include "trainer/train/config.h"
+#include "trainer/train/distributed.h"
 #include "trainer/train/mode.h"
 #include "trainer/train/progress.h"
 
@@ -49,7 +55,10 @@ struct TrainSummary {
 class Trainer {
  public:
   // INVALID_ARGUMENT for a bad config; NOT_FOUND for missing data; errors of LoadModel.
-  static StatusOr<std::unique_ptr<Trainer>> Create(const TrainConfig& config);
+  // With dist.world_size > 1 the trainer first meets the other ranks (Collective::Connect:
+  // UNAVAILABLE when they do not come), checks that train.batch_size divides among them and
+  // starts every rank from rank 0's weights.
+  static StatusOr<std::unique_ptr<Trainer>> Create(const TrainConfig& config, const DistributedOptions& dist = {});
   // The config stored in <dir>/last.ckpt with `overrides` (key=value) applied on top.
   static StatusOr<TrainConfig> ResumeConfig(const std::string& dir, const std::vector<std::string>& overrides);
 
@@ -77,8 +86,14 @@ class Trainer {
   StatusOr<std::optional<metrics::DepthErrors>> Validate();
   double LearningRateAt(int64_t epoch) const;
   std::string Path(const std::string& name) const;
+  // The networks' buffers (batch-norm running statistics and counters).
+  std::vector<torch::Tensor> Buffers() const;
+
+  // Whether this process writes the run folder: rank 0, or the only process.
+  bool lead() const { return !collective_ || collective_->rank() == 0; }
 
   TrainConfig config_;
+  std::shared_ptr<Collective> collective_;  // data-parallel runs only
   std::vector<int> frame_ids_;
   double depth_scale_ = 1.0;  // metres per depth unit: 1 (relative) unless trained with the stereo frame
   torch::Device device_ = torch::kCPU;

@@ -1,5 +1,5 @@
-// trainer/eval/robustness_eval and rr_chart: list parsing, RR = 1 for a prediction that
-// ignores the image, on-the-fly corruption equal to a KITTI-C folder made the same way, the
+// trainer/eval/robustness_eval and rr_chart (list parsing is in
+// tests/core/metrics/robustness_sweep_test): RR = 1 for a prediction that ignores the image, on-the-fly corruption equal to a KITTI-C folder made the same way, the
 // CE reference read back from a report, the tables' column order and the chart.
 #include <gtest/gtest.h>
 
@@ -21,29 +21,6 @@ namespace {
 using scat::testing::TempDir;
 using testing::FakeModel;
 using testing::WriteTinyDataset;
-
-TEST(RobustnessEvalTest, ParsesCorruptionAndSeverityLists) {
-  auto all = ParseCorruptionList("all");
-  ASSERT_TRUE(all.ok());
-  ASSERT_EQ(all->size(), 18u);
-  EXPECT_EQ(all->front(), "brightness");
-  EXPECT_EQ(all->back(), "jpeg_compression");
-  auto two = ParseCorruptionList("fog, motion_blur");
-  ASSERT_TRUE(two.ok()) << two.status();
-  EXPECT_EQ(*two, (std::vector<std::string>{"fog", "motion_blur"}));
-  auto bad = ParseCorruptionList("fog,haze");
-  EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_NE(bad.status().message().find("haze"), std::string::npos) << bad.status();
-  EXPECT_FALSE(ParseCorruptionList("fog,fog").ok());
-
-  EXPECT_EQ(*ParseSeverityList("1-5"), (std::vector<int>{1, 2, 3, 4, 5}));
-  EXPECT_EQ(*ParseSeverityList("all"), (std::vector<int>{1, 2, 3, 4, 5}));
-  EXPECT_EQ(*ParseSeverityList("1-2,5"), (std::vector<int>{1, 2, 5}));
-  EXPECT_FALSE(ParseSeverityList("0").ok());
-  EXPECT_FALSE(ParseSeverityList("6").ok());
-  EXPECT_FALSE(ParseSeverityList("3,3").ok());
-  EXPECT_FALSE(ParseSeverityList("x").ok());
-}
 
 TEST(RobustnessEvalTest, APredictionThatIgnoresTheImageHasResilienceOne) {
   TempDir dir;
