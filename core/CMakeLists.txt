@@ -1,10 +1,10 @@
-# The core library: models, geometry, losses, checkpoints, image I/O, estimator.
+# The core library: models, geometry, losses, checkpoints, image I/O, estimator, option tables.
 # No gRPC or protobuf here. Every .cc under core/ joins it.
 file(GLOB_RECURSE SCAT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(scat_core STATIC ${SCAT_CORE_SOURCES})
 target_link_libraries(scat_core PUBLIC
   torch ${OpenCV_LIBS} nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt
-  OpenSSL::Crypto Threads::Threads)
+  OpenSSL::Crypto Threads::Threads yaml-cpp)
 target_include_directories(scat_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_include_directories(scat_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_precompile_headers(scat_core PRIVATE

@@ -15,7 +15,6 @@
 
 #include <atomic>
 #include <csignal>
-#include <sstream>
 #include <unistd.h>
 
 #include "core/util/allocator.h"
@@ -34,15 +33,6 @@ std::atomic<bool> g_stop{false};
 
 void OnSignal(int) {
   if (g_stop.exchange(true)) _exit(130);  // a second Ctrl-C does not wait
-}
-
-std::string OptionsHelp() {
-  std::ostringstream os;
-  os << "\nConfiguration keys (YAML file or --set key=value), with defaults:\n";
-  for (const auto& o : OptionTable()) {
-    os << "  " << o.key << " = " << (o.default_value.empty() ? "\"\"" : o.default_value) << "\n      " << o.description << "\n";
-  }
-  return os.str();
 }
 
 }  // namespace
@@ -64,7 +54,7 @@ int main(int argc, char** argv) {
   app.add_option("--nproc", nproc,
                  "start this many data-parallel ranks on this machine (c10d/Gloo on loopback); train.batch_size is the "
                  "global batch");
-  app.footer(OptionsHelp());
+  app.footer(TrainOptions().Help());
   CLI11_PARSE(app, argc, argv);
 
   auto fail = [](const Status& s, int code) {

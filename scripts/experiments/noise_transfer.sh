@@ -33,6 +33,7 @@ STEPS=${STEPS:-400}
 LR=${LR:-5e-5}
 SEEDS=${SEEDS:-"1 2"}
 ARMS=${ARMS:-"control noise"}
+SOUPS=${SOUPS:-"noise"}  # arms whose seeds are also averaged into one model (scat-export --average)
 REFIT=${REFIT:-}  # run names whose JSON predates the fitted scale: retrain and re-evaluate them
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
@@ -74,7 +75,8 @@ wanted() { complete "$1" && return 1; [ ! -f "$RESULTS_DIR/$1.json" ] || [[ " $R
 
 evaluate() {  # checkpoint, name
   local ck=$1 name=$2
-  wanted "$name" && {
+  wanted "$name" || return 0
+  {
     "$BIN/scat-eval" --model "$ck" --data "$CLIP" --split "$CLIP_SPLIT" --gt velodyne --json "$OUT/eval/$name.clip.json" \
       > "$OUT/eval/$name.clip.log" 2>&1
     "$BIN/scat-eval" --model "$ck" --data "$CLIP" --split "$CLIP_SPLIT" --gt velodyne --no-median-scaling \
@@ -150,6 +152,32 @@ for seed in $SEEDS; do
   done
 done
 
+# Uniform weight soups (scat-export --average) of each arm's seeds that have a checkpoint
+# here: the seeds start from one model, so their average is one model whose error a seed's
+# luck moves less (no seed is picked).
+for a in $SOUPS; do
+  members=()
+  for seed in $SEEDS; do
+    [ -f "$OUT/runs/${a}_s${seed}/last.ckpt" ] && members+=("$OUT/runs/${a}_s${seed}/last.ckpt")
+  done
+  [ "${#members[@]}" -ge 2 ] || continue
+  name="soup_${a}"
+  complete "$name" && continue
+  args=()
+  for m in "${members[@]:1}"; do args+=(--average "$m"); done
+  "$BIN/scat-export" --model "${members[0]}" "${args[@]}" --no-pose --output "$OUT/eval/$name.ckpt" > "$OUT/eval/$name.export.log" 2>&1
+  evaluate "$OUT/eval/$name.ckpt" "$name"
+  /usr/bin/python3 - "$RESULTS_DIR/$name.json" "${members[@]}" <<'PY'
+import json, os, sys
+path, members = sys.argv[1], sys.argv[2:]
+r = json.load(open(path))
+r["soup_of"] = members
+tmp = path + ".tmp"
+json.dump(r, open(tmp, "w"), indent=1)
+os.replace(tmp, path)
+PY
+done
+
 /usr/bin/python3 - "$RESULTS_DIR" "$REPORT" "$BUDGET" "$ARMS" <<'PY'
 import glob, json, math, os, sys
 results, report, budget, arms = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4].split()
@@ -176,6 +204,8 @@ lines = ["# Strong input noise and the sim-to-real gap: the shipped default, fin
          "said; TinyCity road test: 100 images of its test drives. Mean ± sample sd over seeds (each seed in brackets).", "",
          "| run | seeds | " + " | ".join(c[0] for c in cols) + " |", "|---|---|" + "---|" * len(cols)]
 groups = [("start (the shipped default)", ["start"])] + [(a, sorted(k for k in runs if k.startswith(a + "_s"))) for a in arms]
+groups += [(f"uniform weight soup of the {a} seeds ({len(runs['soup_' + a].get('soup_of', []))} seeds)", ["soup_" + a])
+           for a in arms if "soup_" + a in runs]
 for label, names in groups:
     rs = [runs[n] for n in names if n in runs]
     if not rs:

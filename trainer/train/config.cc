@@ -20,21 +20,15 @@
 namespace scat::train {
 namespace {
 
-using Value = std::variant<int*, int64_t*, double*, bool*, std::string*>;
-
-struct Binding {
-  std::string key;
-  std::string description;
-  std::function<Value(TrainConfig&)> field;
-};
+using Table = scat::OptionTable<TrainConfig>;
 
 template <typename T>
-Binding Bind(std::string key, T TrainConfig::*member, std::string description) {
-  return {std::move(key), std::move(description), [member](TrainConfig& c) -> Value { return &(c.*member); }};
+Table::Option Bind(std::string key, T TrainConfig::*member, std::string description) {
+  return Table::Field(std::move(key), member, std::move(description));
 }
 
-const std::vector<Binding>& Bindings() {
-  static const auto* table = new std::vector<Binding>{
+std::vector<Table::Option> Options() {
+  return {
       Bind("data.root", &TrainConfig::data_root, "dataset root: KITTI raw layout (KITTI, TinyCity) or a folder of video frames"),
       Bind("data.source", &TrainConfig::data_source, "kitti (split files) | video (a folder of frames + intrinsics file)"),
       Bind("data.train_split", &TrainConfig::train_split, "training split file; empty = <root>/splits/train_files.txt"),
@@ -133,166 +127,24 @@ const std::vector<Binding>& Bindings() {
       Bind("dist.bucket_mb", &TrainConfig::dist_bucket_mb, "data-parallel runs: gradients are averaged over the ranks in flat buckets of about this many MiB (one Gloo all-reduce each)"),
       Bind("dist.check_every_steps", &TrainConfig::dist_check_every_steps, "data-parallel runs: compare the ranks' weights (sum and sum of squares) every this many steps and stop with INTERNAL if they differ; 0 = never"),
   };
-  return *table;
-}
-
-const Binding* Find(const std::string& key) {
-  for (const auto& b : Bindings()) {
-    if (b.key == key) return &b;
-  }
-  return nullptr;
-}
-
-OptionType TypeOf(const Value& v) {
-  switch (v.index()) {
-    case 0:
-    case 1:
-      return OptionType::kInt;
-    case 2:
-      return OptionType::kDouble;
-    case 3:
-      return OptionType::kBool;
-    default:
-      return OptionType::kString;
-  }
-}
-
-std::string FormatDouble(double d) {
-  std::ostringstream os;
-  os.precision(17);
-  os << d;
-  // Shortest text that reads back to the same value.
-  for (int p = 1; p <= 17; ++p) {
-    std::ostringstream t;
-    t.precision(p);
-    t << d;
-    if (std::strtod(t.str().c_str(), nullptr) == d) return t.str();
-  }
-  return os.str();
-}
-
-std::string Get(const Value& v) {
-  switch (v.index()) {
-    case 0:
-      return std::to_string(*std::get<int*>(v));
-    case 1:
-      return std::to_string(*std::get<int64_t*>(v));
-    case 2:
-      return FormatDouble(*std::get<double*>(v));
-    case 3:
-      return *std::get<bool*>(v) ? "true" : "false";
-    default:
-      return *std::get<std::string*>(v);
-  }
-}
-
-Status ParseInto(const Value& v, const std::string& key, const std::string& text) {
-  auto bad = [&](const char* what) {
-    return InvalidArgumentError("option '" + key + "': '" + text + "' is not " + what);
-  };
-  switch (v.index()) {
-    case 0:
-    case 1: {
-      errno = 0;
-      char* end = nullptr;
-      long long x = std::strtoll(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || errno != 0) return bad("an integer");
-      if (v.index() == 0) {
-        if (x < INT32_MIN || x > INT32_MAX) return bad("a 32-bit integer");
-        *std::get<int*>(v) = static_cast<int>(x);
-      } else {
-        *std::get<int64_t*>(v) = x;
-      }
-      return Status::Ok();
-    }
-    case 2: {
-      errno = 0;
-      char* end = nullptr;
-      double x = std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0' || errno != 0) return bad("a number");
-      *std::get<double*>(v) = x;
-      return Status::Ok();
-    }
-    case 3:
-      if (text == "true" || text == "1" || text == "yes" || text == "on") {
-        *std::get<bool*>(v) = true;
-      } else if (text == "false" || text == "0" || text == "no" || text == "off") {
-        *std::get<bool*>(v) = false;
-      } else {
-        return bad("true or false");
-      }
-      return Status::Ok();
-    default:
-      // Stored in config.yaml and the checkpoint's JSON metadata: it must read back the same.
-      if (!IsPrintableUtf8(text)) {
-        return InvalidArgumentError("option '" + key + "': the value is not printable UTF-8 text");
-      }
-      *std::get<std::string*>(v) = text;
-      return Status::Ok();
-  }
-}
-
-Status LoadNode(TrainConfig* config, const YAML::Node& node, const std::string& prefix) {
-  if (!node.IsMap()) return InvalidArgumentError("configuration: '" + prefix + "' must be a map");
-  for (const auto& kv : node) {
-    const std::string name = kv.first.as<std::string>();
-    const std::string key = prefix.empty() ? name : prefix + "." + name;
-    if (kv.second.IsMap()) {
-      RETURN_IF_ERROR(LoadNode(config, kv.second, key));
-    } else if (kv.second.IsScalar()) {
-      RETURN_IF_ERROR(SetOption(config, key, kv.second.Scalar()));
-    } else if (kv.second.IsNull()) {
-      RETURN_IF_ERROR(SetOption(config, key, ""));
-    } else {
-      return InvalidArgumentError("configuration: '" + key + "' must be a single value");
-    }
-  }
-  return Status::Ok();
 }
 
 }  // namespace
 
-const std::vector<OptionInfo>& OptionTable() {
-  static const auto* table = [] {
-    auto* out = new std::vector<OptionInfo>;
-    TrainConfig defaults;
-    for (const auto& b : Bindings()) {
-      Value v = b.field(defaults);
-      out->push_back({b.key, TypeOf(v), b.description, Get(v)});
-    }
-    return out;
-  }();
+const scat::OptionTable<TrainConfig>& TrainOptions() {
+  static const auto* table = new scat::OptionTable<TrainConfig>("scat-train", Options());
   return *table;
 }
 
 Status SetOption(TrainConfig* config, const std::string& key, const std::string& value) {
-  const Binding* b = Find(key);
-  if (b == nullptr) return InvalidArgumentError("unknown option '" + key + "' (scat-train --help lists them)");
-  return ParseInto(b->field(*config), key, value);
+  return TrainOptions().Set(config, key, value);
 }
 
 Status ApplyOverride(TrainConfig* config, const std::string& assignment) {
-  auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    return InvalidArgumentError("override '" + assignment + "' is not key=value");
-  }
-  return SetOption(config, assignment.substr(0, eq), assignment.substr(eq + 1));
+  return TrainOptions().ApplyOverride(config, assignment);
 }
 
-Status LoadConfigYaml(TrainConfig* config, const std::string& yaml_text) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    return InvalidArgumentError(std::string("configuration is not valid YAML: ") + e.what());
-  }
-  if (root.IsNull()) return Status::Ok();
-  try {
-    return LoadNode(config, root, "");
-  } catch (const YAML::Exception& e) {  // e.g. a key that is itself a map (found by fuzzing)
-    return InvalidArgumentError(std::string("configuration: ") + e.what());
-  }
-}
+Status LoadConfigYaml(TrainConfig* config, const std::string& yaml_text) { return TrainOptions().ApplyYaml(config, yaml_text); }
 
 Status LoadConfigFile(TrainConfig* config, const std::string& path) {
   ASSIGN_OR_RETURN(auto text, ReadFile(path));
@@ -394,71 +246,15 @@ bool TrainsPoseNetwork(const TrainConfig& config, const std::vector<int>& frame_
          HasTemporalSource(frame_ids);
 }
 
-nlohmann::json ConfigToJson(const TrainConfig& config) {
-  TrainConfig copy = config;
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& b : Bindings()) {
-    Value v = b.field(copy);
-    switch (v.index()) {
-      case 0:
-        j[b.key] = *std::get<int*>(v);
-        break;
-      case 1:
-        j[b.key] = *std::get<int64_t*>(v);
-        break;
-      case 2:
-        j[b.key] = *std::get<double*>(v);
-        break;
-      case 3:
-        j[b.key] = *std::get<bool*>(v);
-        break;
-      default:
-        j[b.key] = *std::get<std::string*>(v);
-    }
-  }
-  return j;
-}
+nlohmann::json ConfigToJson(const TrainConfig& config) { return TrainOptions().ToJson(config); }
 
 StatusOr<TrainConfig> ConfigFromJson(const nlohmann::json& j) {
-  if (!j.is_object()) return InvalidArgumentError("configuration JSON must be an object");
   TrainConfig c;
-  for (const auto& [key, value] : j.items()) {
-    std::string text;
-    if (value.is_string()) {
-      text = value.get<std::string>();
-    } else if (value.is_boolean()) {
-      text = value.get<bool>() ? "true" : "false";
-    } else if (value.is_number_float()) {
-      text = FormatDouble(value.get<double>());
-    } else if (value.is_number()) {
-      text = std::to_string(value.get<int64_t>());
-    } else {
-      return InvalidArgumentError("configuration JSON: '" + key + "' must be a single value");
-    }
-    RETURN_IF_ERROR(SetOption(&c, key, text));
-  }
+  RETURN_IF_ERROR(TrainOptions().FromJson(&c, j));
   return c;
 }
 
-std::string ConfigToYaml(const TrainConfig& config) {
-  TrainConfig copy = config;
-  std::ostringstream os;
-  std::string section;
-  for (const auto& b : Bindings()) {
-    auto dot = b.key.find('.');
-    std::string s = b.key.substr(0, dot), name = b.key.substr(dot + 1);
-    if (s != section) {
-      os << s << ":\n";
-      section = s;
-    }
-    Value v = b.field(copy);
-    std::string text = Get(v);
-    if (v.index() == 4) text = YAML::Dump(YAML::Node(text));
-    if (text.empty()) text = "\"\"";
-    os << "  " << name << ": " << text << "  # " << b.description << "\n";
-  }
-  return os.str();
-}
+std::string ConfigToYaml(const TrainConfig& config) { return TrainOptions().ToYaml(config); }
 
 double EffectiveKappa(const TrainConfig& c) { return c.mode == "scat" && c.sdn ? c.scat_kappa : c.kappa; }
 

@@ -2,8 +2,8 @@
 //
 // Options have dotted keys (`train.batch_size`). A YAML file gives them as nested maps
 // (`train: {batch_size: 4}`) or dotted keys; `--set key=value` overrides win over the file.
-// OptionTable() lists every key with its type, default and description (what `--help` and
-// docs/training.md show). The effective configuration is stored in each checkpoint's
+// TrainOptions() lists every key with its type, default and description (what `--help`,
+// `--print-config` and the table in docs/training.md show). The effective configuration is stored in each checkpoint's
 // metadata (hyperparameters), so a run can be resumed and described from its checkpoint.
 //
 // Thread-safety: values; the option table is immutable after its first use.
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/util/option_table.h"
 #include "core/util/status.h"
 
 namespace scat::train {
@@ -127,17 +128,9 @@ struct TrainConfig {
   int dist_check_every_steps = 100;  // compare the replicas' weights every this many steps; 0 = never
 };
 
-enum class OptionType { kInt, kDouble, kBool, kString };
-
-struct OptionInfo {
-  std::string key;
-  OptionType type;
-  std::string description;
-  std::string default_value;  // as text
-};
-
-// Every option, in documentation order.
-const std::vector<OptionInfo>& OptionTable();
+// Every option, in documentation order: scat::OptionTable (core/util/option_table.h) gives
+// YAML, --set, --help, --print-config, JSON and the docs' table from it.
+const scat::OptionTable<TrainConfig>& TrainOptions();
 
 // Sets one option from text. INVALID_ARGUMENT for an unknown key (naming it) or a value that
 // does not parse as the option's type.

@@ -114,7 +114,7 @@ TEST(EveryDoorTest, TheSameRequestGivesTheSameNumbersInTheEvaluatorTheStressRpcA
   const std::vector<std::pair<std::string, int>> want = {{"fog", 3}, {"fog", 1}, {"gaussian_noise", 3},
                                                          {"gaussian_noise", 1}};
   ASSERT_EQ(offline->cases.size(), want.size());
-  for (const pb::StressReport* r : {&rpc, &probe.report()}) {
+  for (const pb::StressReport* r : std::vector<const pb::StressReport*>{&rpc, &probe.report()}) {
     EXPECT_EQ(r->reference(), "ground_truth");
     ASSERT_EQ(r->cases_size(), static_cast<int>(want.size()));
     ASSERT_EQ(r->corruptions_size(), 2);

@@ -1,5 +1,5 @@
 // End-to-end tests of the real binaries: scat-init-model, scat-predict, scat-inspect,
-// scat-import-monodepth2.
+// scat-import-monodepth2, scat-export --average.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <sys/wait.h>
 
+#include "core/checkpoint/checkpoint.h"
 #include "core/io/file.h"
 #include "core/io/npy.h"
 #include "tests/test_util.h"
@@ -125,6 +126,55 @@ TEST_F(ToolsTest, ImportMonodepth2ThenPredict) {
                   " --output " + out.path() + " --format png16");
   EXPECT_EQ(pred.code, 0) << pred.output;
   EXPECT_TRUE(fs::exists(out / "f_depth.png"));
+}
+
+}  // namespace
+}  // namespace scat
+
+namespace scat {
+namespace {
+
+// scat-export --average: the uniform weight average of runs of one architecture (a model
+// soup), refused for checkpoints whose tensors differ.
+TEST(ExportAverageTest, TheSoupHoldsTheMeanOfTheInputsAndRefusesAnotherArchitecture) {
+  testing::TempDir dir;
+  for (int seed : {3, 4, 5}) {
+    auto r = testing::Exec(testing::BinDir() + "/scat-init-model --output " + (dir / ("m" + std::to_string(seed) + ".ckpt")) +
+                           " --seed " + std::to_string(seed));
+    ASSERT_EQ(r.code, 0) << r.output;
+  }
+  auto r = testing::Exec(testing::BinDir() + "/scat-export --model " + (dir / "m3.ckpt") + " --average " + (dir / "m4.ckpt") +
+                         " --average " + (dir / "m5.ckpt") + " --output " + (dir / "soup.ckpt"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto soup = ReadCheckpoint(dir / "soup.ckpt");
+  ASSERT_TRUE(soup.ok()) << soup.status();
+  std::vector<Checkpoint> in;
+  for (int seed : {3, 4, 5}) in.push_back(ReadCheckpoint(dir / ("m" + std::to_string(seed) + ".ckpt")).value());
+  int floats = 0;
+  for (const auto& [name, t] : soup->tensors) {
+    std::vector<torch::Tensor> parts;
+    for (const auto& c : in)
+      for (const auto& [n, u] : c.tensors)
+        if (n == name) parts.push_back(u);
+    ASSERT_EQ(parts.size(), 3u) << name;
+    if (!t.is_floating_point()) {
+      EXPECT_TRUE(torch::equal(t, parts[0])) << name;
+      continue;
+    }
+    const auto mean = (parts[0].to(torch::kDouble) + parts[1].to(torch::kDouble) + parts[2].to(torch::kDouble)) / 3;
+    EXPECT_TRUE(torch::allclose(t.to(torch::kDouble), mean, 1e-6, 1e-7)) << name;
+    ++floats;
+  }
+  EXPECT_GT(floats, 100);
+  EXPECT_EQ(soup->metadata.hyperparameters["export"]["averaged_with_sha256"].size(), 2u);
+
+  auto other = testing::Exec(testing::BinDir() + "/scat-init-model --output " + (dir / "wide.ckpt") + " --width 320 --layers 34");
+  ASSERT_EQ(other.code, 0) << other.output;
+  auto bad = testing::Exec(testing::BinDir() + "/scat-export --model " + (dir / "m3.ckpt") + " --average " + (dir / "wide.ckpt") +
+                           " --output " + (dir / "bad.ckpt"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("only runs of one architecture can be averaged"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.ckpt"));
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ namespace scat::train {
 namespace {
 
 TEST(TrainConfigTest, EveryOptionHasADescriptionAndReadsBackItsDefault) {
-  const auto& table = OptionTable();
+  const auto& table = TrainOptions().Info();
   EXPECT_GE(table.size(), 40u);
   TrainConfig c;
   for (const auto& o : table) {

@@ -1,6 +1,7 @@
 # Two ranks of scat-train (completions = parallelism = WORLD_SIZE). RANK is the pod's
-# completion index. A lost rank cannot rejoin a static rendezvous, so the Job does not retry
-# pods (backoffLimit 0): rerun it, and each rank resumes from its last.ckpt.
+# completion index; rank 0 hosts the c10d store at MASTER_ADDR:MASTER_PORT. A lost rank
+# cannot rejoin a static rendezvous (the others stop with UNAVAILABLE), so the Job does not
+# retry pods (backoffLimit 0): rerun it, and every rank resumes from the shared last.ckpt.
 apiVersion: batch/v1
 kind: Job
 metadata:
@@ -36,14 +37,15 @@ spec:
           image: scatdepth-train:latest
           imagePullPolicy: IfNotPresent
           command: ["/bin/sh", "-c"]
-          # One run folder per rank until the c10d mode exists (then rank 0 alone writes).
+          # One run folder on the shared volume: rank 0 alone writes it, every rank resumes
+          # from its last.ckpt. train.batch_size is the global batch (4 per rank here).
           args:
             - |
-              RUN=/work/runs/dist/rank-$RANK
+              RUN=/work/runs/dist
               if [ -f "$RUN/last.ckpt" ]; then exec scat-train --resume --output "$RUN"; fi
               exec scat-train --data /work/data/tinycity --output "$RUN" \
                 --set train.mode=supervised --set model.width=320 --set model.height=96 \
-                --set train.batch_size=4 --set train.epochs=1000 --set train.time_limit_minutes=95 \
+                --set train.batch_size=8 --set train.epochs=1000 --set train.time_limit_minutes=95 \
                 --set data.val_max_images=80 --set output.checkpoint_every_steps=200 \
                 --set train.scheduler_step_epochs=8 --set output.log_every_steps=20
           env:
