@@ -27,6 +27,7 @@
 #   scripts/train-default.sh            # defaults below; everything lands in out/default/
 #   STAGE1_MIN=60 scripts/train-default.sh
 #   OUT=out/default_noise NOISE_PROB=0.5 NOISE_STD=0.44 NO_SHIP=1 scripts/train-default.sh   # an experiment
+#   CANDIDATE=out/noise_transfer/eval/soup_noise.ckpt FIT_SCALE=1 scripts/train-default.sh      # the 2026-12-24 default
 # A finished stage leaves a `done` file in its run folder and is not run again; an
 # interrupted stage 1 is resumed.
 set -euo pipefail
@@ -49,6 +50,12 @@ NOISE_PROB=${NOISE_PROB:-0.3}
 NOISE_STD=${NOISE_STD:-0.03}
 # NO_SHIP=1: train, export and evaluate the candidate, but leave models/default.ckpt alone.
 NO_SHIP=${NO_SHIP:-}
+# CANDIDATE=CKPT: skip stages 1-2 and take this checkpoint as the candidate (e.g. the noise
+# soup of scripts/experiments/noise_transfer.sh); the same export, comparison and evaluation.
+CANDIDATE=${CANDIDATE:-}
+# FIT_SCALE=1: the served depth_scale fitted on TinyCity's validation drives (the mean
+# per-image median ratio against their exact depth) and written into the exported file.
+FIT_SCALE=${FIT_SCALE:-}
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
 
@@ -71,7 +78,9 @@ common=(--set model.width="$W" --set model.height="$H" --set train.batch_size="$
 
 # 2. Stage 1 on TinyCity (resumes when a previous attempt was interrupted).
 S1="$OUT/stage1"
-if [ -f "$S1/done" ]; then
+if [ -n "$CANDIDATE" ]; then
+  echo "candidate given: $CANDIDATE (stages 1 and 2 skipped)"
+elif [ -f "$S1/done" ]; then
   echo "stage 1 already done ($S1)"
 elif [ -f "$S1/last.ckpt" ]; then
   "$BIN/scat-train" --resume --output "$S1"  # Ctrl-C (exit 130) ends the script; rerun to resume
@@ -84,15 +93,19 @@ else
     --set augment.gamma=0.3 --set augment.blur_prob=0.3 --set augment.blur_sigma_max=1.0 \
     --set augment.noise_prob="$NOISE_PROB" --set augment.noise_std_max="$NOISE_STD"
 fi
-touch "$S1/done"
-MODEL="$S1/best.ckpt"
+if [ -n "$CANDIDATE" ]; then
+  MODEL="$CANDIDATE"
+else
+  touch "$S1/done"
+  MODEL="$S1/best.ckpt"
+fi
 
 # 3. Stage 2 on the real clip.
 if [ -d "$CLIP/$DRIVE" ]; then
   for f in $(seq 16 18); do echo "$DRIVE $f l"; done > "$OUT/clip_train.txt"
   for f in $(seq 0 14); do echo "$DRIVE $f l"; done > "$OUT/clip_eval.txt"
 fi
-if [ -d "$CLIP/$DRIVE" ] && [ "$STAGE2_MIN" != 0 ]; then
+if [ -d "$CLIP/$DRIVE" ] && [ "$STAGE2_MIN" != 0 ] && [ -z "$CANDIDATE" ]; then
   S2="$OUT/stage2"
   if [ ! -f "$S2/last.ckpt" ]; then
     "$BIN/scat-train" --data "$CLIP" --output "$S2" "${common[@]}" \
@@ -123,7 +136,23 @@ fi
 #    between two models on the evaluation frames, which the README states. On 2026-12-20 the
 #    road-trained candidate did not (README, "The default model"), so the shipped model stayed.
 mkdir -p models
-"$BIN/scat-export" --model "$MODEL" --output "$OUT/candidate.ckpt" --fp16 --no-pose
+SCALE_ARGS=()
+if [ -n "$FIT_SCALE" ]; then
+  "$BIN/scat-eval" --model "$MODEL" --data "$OUT/tinycity" --split "$OUT/tinycity/splits/val_files.txt" --gt annotated \
+    --json "$OUT/scale_fit.json" > "$OUT/scale_fit.md"
+  "$BIN/scat-eval" --model "$MODEL" --data "$OUT/tinycity" --split "$OUT/tinycity/splits/val_files.txt" --gt annotated \
+    --no-median-scaling --json "$OUT/scale_fit_metric.json" > "$OUT/scale_fit_metric.md"
+  FITTED=$(/usr/bin/python3 - "$OUT/scale_fit.json" "$OUT/scale_fit_metric.md" <<'PY'
+import json, re, sys
+scale = json.load(open(sys.argv[1]))["scale"]["mean"]
+unit = float(re.search(r"depth_scale ([0-9.]+) m per unit", open(sys.argv[2]).read()).group(1))
+print(f"{scale * unit:.6f}")
+PY
+)
+  echo "served depth_scale fitted on TinyCity's validation drives: $FITTED m per unit"
+  SCALE_ARGS=(--depth-scale "$FITTED")
+fi
+"$BIN/scat-export" --model "$MODEL" --output "$OUT/candidate.ckpt" --fp16 --no-pose "${SCALE_ARGS[@]}"
 SHIP=1
 if [ -d "$CLIP/$DRIVE" ] && [ -f models/default.ckpt ] && [ -z "${FORCE_SHIP:-}" ]; then
   cp models/default.ckpt "$OUT/present.ckpt"

@@ -32,6 +32,40 @@ inline bool HaveShared(const std::string& sub) { return std::filesystem::exists(
   }
 
 // build/bin, or $SCAT_BIN_DIR.
+// A generated block of a docs file, between "<!-- begin NAME (generated ...) -->" and
+// "<!-- end NAME -->" lines, must equal `expected`. With SCAT_UPDATE_DOCS=1 in the environment
+// a stale block is rewritten instead (the file keeps everything else) and the check passes.
+inline ::testing::AssertionResult GeneratedDocsBlockIs(const std::string& path, const std::string& name,
+                                                       const std::string& expected) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return ::testing::AssertionFailure() << "cannot read " << path;
+  std::string text;
+  char buf[65536];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, n);
+  std::fclose(f);
+  const std::string begin_tag = "<!-- begin " + name + " ", end_tag = "<!-- end " + name + " -->";
+  const size_t b = text.find(begin_tag);
+  const size_t body = b == std::string::npos ? b : text.find('\n', b);
+  const size_t e = text.find(end_tag);
+  if (b == std::string::npos || body == std::string::npos || e == std::string::npos || e < body)
+    return ::testing::AssertionFailure() << path << " has no block '" << name << "'";
+  const std::string have = text.substr(body + 1, e - body - 1);
+  if (have == expected) return ::testing::AssertionSuccess();
+  const char* update = std::getenv("SCAT_UPDATE_DOCS");
+  if (update != nullptr && std::string(update) == "1") {
+    const std::string out = text.substr(0, body + 1) + expected + text.substr(e);
+    const std::string tmp = path + ".tmp";
+    std::FILE* w = std::fopen(tmp.c_str(), "wb");
+    if (w == nullptr || std::fwrite(out.data(), 1, out.size(), w) != out.size() || std::fclose(w) != 0)
+      return ::testing::AssertionFailure() << "cannot write " << tmp;
+    std::filesystem::rename(tmp, path);
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << "the block '" << name << "' of " << path
+                                       << " is stale; rerun with SCAT_UPDATE_DOCS=1 to rewrite it. Expected:\n"
+                                       << expected;
+}
+
 inline std::string BinDir() {
   const char* env = std::getenv("SCAT_BIN_DIR");
   return env ? env : "build/bin";

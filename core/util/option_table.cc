@@ -74,13 +74,16 @@ bool IsList(const OptionField& f) {
 
 Status LoadNode(const std::vector<BoundOption>& bound, const std::string& program, const YAML::Node& node,
                 const std::string& prefix) {
-  if (!node.IsMap()) return InvalidArgumentError("configuration: '" + prefix + "' must be a map");
+  if (!node.IsMap()) return InvalidArgumentError("option '" + prefix + "' must be a map");
   for (const auto& kv : node) {
     if (!kv.first.IsScalar()) return InvalidArgumentError("configuration: a key must be a plain name");
     const std::string name = kv.first.Scalar();
     const std::string key = prefix.empty() ? name : prefix + "." + name;
     const YAML::Node& v = kv.second;
     if (v.IsMap()) {
+      bool section = false;
+      for (const auto& b : bound) section = section || b.key->rfind(key + ".", 0) == 0;
+      if (!section) return Unknown(program, key);
       RETURN_IF_ERROR(LoadNode(bound, program, v, key));
     } else if (v.IsScalar()) {
       RETURN_IF_ERROR(Set(bound, program, key, v.Scalar()));
@@ -89,17 +92,17 @@ Status LoadNode(const std::vector<BoundOption>& bound, const std::string& progra
     } else if (v.IsSequence()) {
       const BoundOption* b = Find(bound, key);
       if (b == nullptr) return Unknown(program, key);
-      if (!IsList(b->field)) return InvalidArgumentError("configuration: '" + key + "' must be a single value");
+      if (!IsList(b->field)) return InvalidArgumentError("option '" + key + "' must be a single value");
       std::string text;
       for (const auto& item : v) {
-        if (!item.IsScalar()) return InvalidArgumentError("configuration: '" + key + "' must be a list of values");
+        if (!item.IsScalar()) return InvalidArgumentError("option '" + key + "' must be a list of values");
         if (item.Scalar().find(',') != std::string::npos)
           return BadValue(key, item.Scalar(), "one list item (it holds a comma)");
         text += (text.empty() ? "" : ",") + item.Scalar();
       }
       RETURN_IF_ERROR(Parse(b->field, key, text));
     } else {
-      return InvalidArgumentError("configuration: '" + key + "' must be a value");
+      return InvalidArgumentError("option '" + key + "' must be a value");
     }
   }
   return Status::Ok();
@@ -316,13 +319,17 @@ std::string Help(const std::vector<BoundOption>& defaults) {
 }
 
 std::string Markdown(const std::vector<BoundOption>& defaults) {
+  auto cell = [](std::string t) {  // a '|' would end the table cell
+    for (size_t i = 0; (i = t.find('|', i)) != std::string::npos; i += 2) t.replace(i, 1, "\\|");
+    return t;
+  };
   std::ostringstream os;
   os << "| key | flag | default | description |\n|---|---|---|---|\n";
   for (const auto& b : defaults) {
     std::string v = Format(b.field);
     if (IsList(b.field)) v = "[" + v + "]";
     os << "| `" << *b.key << "` | " << (b.flag->empty() ? "" : "`" + *b.flag + "`") << " | "
-       << (v.empty() ? "empty" : "`" + v + "`") << " | " << *b.description << " |\n";
+       << (v.empty() ? "empty" : "`" + cell(v) + "`") << " | " << cell(*b.description) << " |\n";
   }
   return os.str();
 }

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "core/estimator/depth_estimator.h"
+#include "core/util/option_table.h"
 #include "core/util/status.h"
 #include "server/engine/batcher.h"
 #include "server/probe/live_probe.h"
@@ -105,8 +106,13 @@ struct ServerOptions {
   Status Validate() const;
 };
 
-// Applies the YAML file at `path` over `options`. NOT_FOUND for a missing file,
-// INVALID_ARGUMENT for bad YAML, an unknown key or an ill-typed value.
+// Every option of scat-serve with its YAML key, flag, default and description: YAML files,
+// the flags, `--set`, `--help`, `--print-config` and the options table of docs/server.md all
+// come from it (core/util/option_table.h; a test keeps the docs equal to Markdown()).
+const OptionTable<ServerOptions>& ServerOptionTable();
+
+// Applies the YAML file at `path` over `options` (nested sections or dotted keys). NOT_FOUND
+// for a missing file, INVALID_ARGUMENT for bad YAML, an unknown key or an ill-typed value.
 Status ApplyYamlFile(const std::string& path, ServerOptions* options);
 // The same from YAML text (tests).
 Status ApplyYamlText(const std::string& text, ServerOptions* options);

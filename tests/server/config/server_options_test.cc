@@ -1,7 +1,12 @@
-// ServerOptions: defaults, YAML over defaults, strictness about unknown keys and bad values.
+// ServerOptions: defaults, YAML over defaults, strictness about unknown keys and bad values,
+// and the one option table the flags, --set, --print-config and docs/server.md come from.
 #include "server/config/server_options.h"
 
 #include <gtest/gtest.h>
+
+#include <set>
+
+#include "tests/test_util.h"
 
 namespace scat::serve {
 namespace {
@@ -90,18 +95,53 @@ TEST(ServerOptions, UnknownKeysAndBadValuesAreErrors) {
   ServerOptions o;
   Status s = ApplyYamlText("batching: { max_batch: 4 }", &o);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
-  EXPECT_EQ(s.message(), "config: unknown key 'batching.max_batch'");
+  EXPECT_EQ(s.message(), "config: unknown option 'batching.max_batch' (scat-serve --help lists them)");
   s = ApplyYamlText("serving: {}", &o);
-  EXPECT_EQ(s.message(), "config: unknown section 'serving'");
+  EXPECT_EQ(s.message(), "config: unknown option 'serving' (scat-serve --help lists them)");
   s = ApplyYamlText("server: { port: fifty }", &o);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
-  EXPECT_EQ(s.message().rfind("config: bad value for 'server.port'", 0), 0u) << s.message();
+  EXPECT_EQ(s.message(), "config: option 'server.port': 'fifty' is not an integer");
+  s = ApplyYamlText("probe: { severities: [1, x] }", &o);
+  EXPECT_EQ(s.message(), "config: option 'probe.severities': 'x' is not an integer");
+  s = ApplyYamlText("server: { port: [1, 2] }", &o);
+  EXPECT_EQ(s.message(), "config: option 'server.port' must be a single value");
   EXPECT_EQ(ApplyYamlFile("/nonexistent/serve.yaml", &o).code(), StatusCode::kNotFound);
   // A key that is itself a map is an error, not an uncaught yaml-cpp exception.
   s = ApplyYamlText("? {a: 1}\n: 2\n", &o);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s;
   s = ApplyYamlText("model:\n  ? [x, y]\n  : 3\n", &o);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s;
+}
+
+// One table gives everything: each option once, flags unique, its own YAML (what
+// --print-config prints) loads back to the same options, dotted keys and --set text work for
+// lists too, and docs/server.md's options table is the table's Markdown.
+TEST(ServerOptions, OneTableForYamlFlagsOverridesAndTheDocs) {
+  const auto& table = ServerOptionTable();
+  std::set<std::string> keys, flags;
+  for (const auto& i : table.Info()) {
+    EXPECT_TRUE(keys.insert(i.key).second) << i.key;
+    EXPECT_FALSE(i.description.empty()) << i.key;
+    if (!i.flag.empty()) {
+      EXPECT_TRUE(flags.insert(i.flag).second) << i.flag;
+    }
+  }
+  EXPECT_GE(keys.size(), 40u);
+  ServerOptions o;
+  ASSERT_TRUE(table.ApplyOverride(&o, "probe.corruptions=snow, fog").ok());
+  ASSERT_TRUE(table.ApplyOverride(&o, "probe.severities=2,4").ok());
+  ASSERT_TRUE(ApplyYamlText("server.port: 6000\nbatching: { max_queue_delay_us: 250 }\nprobe: { seed: 4000000000 }", &o).ok());
+  EXPECT_EQ(o.probe.corruptions, (std::vector<std::string>{"snow", "fog"}));
+  EXPECT_EQ(o.probe.severities, (std::vector<int>{2, 4}));
+  EXPECT_EQ(o.port, 6000);
+  EXPECT_EQ(o.batching.max_queue_delay_us, 250);
+  EXPECT_EQ(o.probe.seed, 4000000000u);
+  ServerOptions back;
+  ASSERT_TRUE(ApplyYamlText(table.ToYaml(o), &back).ok()) << table.ToYaml(o);
+  EXPECT_EQ(table.ToJson(back), table.ToJson(o));
+  EXPECT_NE(table.ToJson(back), table.ToJson(ServerOptions{}));
+  EXPECT_EQ(table.ApplyOverride(&o, "server.port").message(), "override 'server.port' is not key=value");
+  EXPECT_TRUE(scat::testing::GeneratedDocsBlockIs("docs/server.md", "server-options", table.Markdown()));
 }
 
 // model.precision: read from YAML and checked before any model is loaded; bf16 only where

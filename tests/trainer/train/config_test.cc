@@ -22,6 +22,10 @@ TEST(TrainConfigTest, EveryOptionHasADescriptionAndReadsBackItsDefault) {
   EXPECT_TRUE(ValidateConfig(TrainConfig{}).ok());
 }
 
+TEST(TrainConfigTest, TheDocsTableIsTheOptionTable) {
+  EXPECT_TRUE(scat::testing::GeneratedDocsBlockIs("docs/training.md", "train-options", TrainOptions().Markdown()));
+}
+
 TEST(TrainConfigTest, YamlNestedAndDottedThenOverridesWin) {
   TrainConfig c;
   ASSERT_TRUE(LoadConfigYaml(&c, "train:\n  batch_size: 4\n  learning_rate: 2.5e-4\nmodel.width: 320\nloss:\n  automask: false\n").ok());
