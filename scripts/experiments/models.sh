@@ -17,6 +17,9 @@ settings() {  # the scat-train overrides of a model
     # κ of the skip connections), one seed each unless the plan says more.
     scat_eps*) echo "--set train.mode=scat --set scat.epsilon=${1#scat_eps}" ;;
     scat_kappa*) echo "--set train.mode=scat --set scat.kappa=${1#scat_kappa}" ;;
+    # The generator's Adam learning rate (default 1e-4): is a faster or slower adversary
+    # harder than chance (issue "Evidence that SCAT hardens a model", section 3)?
+    scat_glr*) echo "--set train.mode=scat --set scat.generator_lr=${1#scat_glr}" ;;
     *) echo "unknown model $1" >&2; exit 2 ;;
   esac
 }

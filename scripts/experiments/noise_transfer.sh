@@ -161,7 +161,7 @@ for a in $SOUPS; do
     [ -f "$OUT/runs/${a}_s${seed}/last.ckpt" ] && members+=("$OUT/runs/${a}_s${seed}/last.ckpt")
   done
   [ "${#members[@]}" -ge 2 ] || continue
-  name="soup_${a}"
+  name="soup_${a}_$(echo $SEEDS | tr ' ' '-')"  # e.g. soup_noise_1-2-3-4: one soup per seed set
   complete "$name" && continue
   args=()
   for m in "${members[@]:1}"; do args+=(--average "$m"); done
@@ -204,8 +204,8 @@ lines = ["# Strong input noise and the sim-to-real gap: the shipped default, fin
          "said; TinyCity road test: 100 images of its test drives. Mean ± sample sd over seeds (each seed in brackets).", "",
          "| run | seeds | " + " | ".join(c[0] for c in cols) + " |", "|---|---|" + "---|" * len(cols)]
 groups = [("start (the shipped default)", ["start"])] + [(a, sorted(k for k in runs if k.startswith(a + "_s"))) for a in arms]
-groups += [(f"uniform weight soup of the {a} seeds ({len(runs['soup_' + a].get('soup_of', []))} seeds)", ["soup_" + a])
-           for a in arms if "soup_" + a in runs]
+groups += [(f"uniform weight soup of {a} seeds {k[len('soup_' + a) + 1:].replace('-', ', ')}", [k])
+           for a in arms for k in sorted(runs) if k.startswith("soup_" + a + "_")]
 for label, names in groups:
     rs = [runs[n] for n in names if n in runs]
     if not rs:

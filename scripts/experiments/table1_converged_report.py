@@ -306,6 +306,8 @@ def main():
             sweep(runs, "scat_eps", 135.0, "ε at 640x192 (the paper's Table 3; scaled to 128x64 by the trainer)"),
             sweep(runs, "scat_kappa", 0.7, "κ, the skip-connection scale of SDN (the paper's Table 4; κ = 1 is "
                   "\"CGS only\")", extra={1.0: "cgs_only"}),
+            sweep(runs, "scat_glr", 1e-4, "the generator's Adam learning rate (scat.generator_lr; how fast the adversary "
+                  "adapts)"),
             "## Gradient cosine per run", "", cosines(runs),
             "## Training cost", "", costs(runs),
             "## The paper's numbers (MonoDepth2 R18, 640x192, KITTI; for shape only)", "", PAPER, ""]

@@ -19,6 +19,7 @@
 #include "core/io/file.h"
 #include <nlohmann/json.hpp>
 #include "tests/test_util.h"
+#include "tests/trainer/tiny_training_set.h"
 #include "trainer/train/distributed.h"
 
 namespace scat::train {
@@ -115,13 +116,7 @@ class DistributedTrainTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir();
-    auto r = testing::Exec(Bin("scat-synth") + " --output " + (*dir_ / "data") +
-                           " --sequences 2 --frames 8 --width 64 --height 64 --seed 3 --test-fraction 0 --val-fraction 0");
-    ASSERT_EQ(r.code, 0) << r.output;
-    std::string split;
-    for (int d = 1; d <= 2; ++d)
-      for (int f = 1; f <= 6; ++f) split += "2000_01_01/2000_01_01_drive_000" + std::to_string(d) + "_sync " + std::to_string(f) + " l\n";
-    ASSERT_TRUE(WriteFileAtomic(*dir_ / "train.txt", split).ok());
+    testing::WriteTinyTrainingSet(dir_->path());
   }
   static void TearDownTestSuite() {
     delete dir_;

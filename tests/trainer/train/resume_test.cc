@@ -14,6 +14,7 @@
 #include "core/checkpoint/checkpoint.h"
 #include "core/io/file.h"
 #include "tests/test_util.h"
+#include "tests/trainer/tiny_training_set.h"
 #include "trainer/train/progress.h"
 
 namespace scat::train {
@@ -26,14 +27,7 @@ class ResumeTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir();
-    auto r = testing::Exec(Bin("scat-synth") + " --output " + (*dir_ / "data") +
-                           " --sequences 2 --frames 8 --width 64 --height 64 --seed 3 --test-fraction 0 --val-fraction 0");
-    ASSERT_EQ(r.code, 0) << r.output;
-    // Frames 1..6 of both drives: 12 samples with both neighbours.
-    std::string split;
-    for (int d = 1; d <= 2; ++d)
-      for (int f = 1; f <= 6; ++f) split += "2000_01_01/2000_01_01_drive_000" + std::to_string(d) + "_sync " + std::to_string(f) + " l\n";
-    ASSERT_TRUE(WriteFileAtomic(*dir_ / "train.txt", split).ok());
+    testing::WriteTinyTrainingSet(dir_->path());
   }
   static void TearDownTestSuite() {
     delete dir_;
