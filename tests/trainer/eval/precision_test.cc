@@ -5,6 +5,8 @@
 // the CPU has no native bfloat16; there the refusal itself is checked.
 #include <gtest/gtest.h>
 
+#include "core/checkpoint/checkpoint.h"
+
 #include <cmath>
 
 #include "core/estimator/depth_estimator.h"
@@ -73,7 +75,11 @@ TEST(PrecisionTest, Bf16KeepsTheErrorsOnTheRealClip) {
   auto b = EvaluateDepth(*bf16, root, entries, o);
   ASSERT_TRUE(a.ok() && b.ok()) << a.status() << " " << b.status();
   ExpectBf16Close(*a, *b, "KITTI clip");
-  EXPECT_NEAR(a->mean.abs_rel, 0.297, 0.002);  // the default model's measured fp32 value
+  // The fp32 value train-default.sh measured and stored in the shipped file (scat-eval --store).
+  auto meta = ReadCheckpointMetadata(kModel);
+  ASSERT_TRUE(meta.ok()) << meta.status();
+  ASSERT_TRUE(meta->evaluation.contains("clip_eval_velodyne")) << "the shipped default has no stored clip evaluation";
+  EXPECT_NEAR(a->mean.abs_rel, meta->evaluation["clip_eval_velodyne"]["abs_rel"].get<double>(), 1e-4);
 }
 
 TEST(PrecisionTest, Bf16KeepsTheErrorsOnTinyCityRoadFrames) {
