@@ -25,7 +25,7 @@ BUILD_DIR=${BUILD_DIR:-build}
 OUT=${OUT:-out/noise_transfer}
 RESULTS_DIR=${RESULTS_DIR:-docs/results/noise_transfer}
 REPORT=${REPORT:-docs/results/noise_transfer.md}
-START=${START:-models/default.ckpt}
+START=${START:-models/default.ckpt}  # 2026-12-18 to 2026-12-24 runs: the default of 2026-12-18 (out/start_models/ copy for seeds 5-8)
 W=${W:-320}
 H=${H:-96}
 BATCH=${BATCH:-4}
@@ -203,7 +203,7 @@ lines = ["# Strong input noise and the sim-to-real gap: the shipped default, fin
          f"Budget: `{budget}`. Real KITTI clip frames 0–14 (Velodyne, never trained on), median-scaled unless "
          "said; TinyCity road test: 100 images of its test drives. Mean ± sample sd over seeds (each seed in brackets).", "",
          "| run | seeds | " + " | ".join(c[0] for c in cols) + " |", "|---|---|" + "---|" * len(cols)]
-groups = [("start (the shipped default)", ["start"])] + [(a, sorted(k for k in runs if k.startswith(a + "_s"))) for a in arms]
+groups = [("start (the default of 2026-12-18)", ["start"])] + [(a, sorted(k for k in runs if k.startswith(a + "_s"))) for a in arms]
 groups += [(f"uniform weight soup of {a} seeds {k[len('soup_' + a) + 1:].replace('-', ', ')}", [k])
            for a in arms for k in sorted(runs) if k.startswith("soup_" + a + "_")]
 for label, names in groups:
