@@ -4,7 +4,7 @@
 # the noise-trained rows scored better on the real KITTI clip than the baseline they started
 # from while scoring worse on TinyCity.)
 #
-# From the shipped default (models/default.ckpt: supervised on TinyCity road at 320x96), two
+# From the default of 2026-12-18 (supervised on the TinyCity street at 320x96; shipped until the soup below replaced it), two
 # arms with the same data, steps and seeds, differing only in the input noise:
 #   control  the default recipe's augmentation (train-default.sh: colour jitter, camera look
 #            with Gaussian noise p 0.3, σ ≤ 0.03)
@@ -25,7 +25,13 @@ BUILD_DIR=${BUILD_DIR:-build}
 OUT=${OUT:-out/noise_transfer}
 RESULTS_DIR=${RESULTS_DIR:-docs/results/noise_transfer}
 REPORT=${REPORT:-docs/results/noise_transfer.md}
-START=${START:-models/default.ckpt}  # 2026-12-18 to 2026-12-24 runs: the default of 2026-12-18 (out/start_models/ copy for seeds 5-8)
+# Every run here starts from the default of 2026-12-18 (models/default.ckpt until 2026-12-24,
+# when the soup this script made replaced it); taken from git history when it is not there.
+START=${START:-out/start_models/default_2026-12-18.ckpt}
+if [ ! -f "$START" ] && [ "$START" = out/start_models/default_2026-12-18.ckpt ]; then
+  mkdir -p out/start_models
+  git show 6804b6b:models/default.ckpt > "$START.tmp" && mv "$START.tmp" "$START"
+fi
 W=${W:-320}
 H=${H:-96}
 BATCH=${BATCH:-4}
@@ -198,7 +204,7 @@ def cell(vals):
         return f"{m:.3f}"
     sd = math.sqrt(sum((v - m) ** 2 for v in vals) / (len(vals) - 1))
     return f"{m:.3f} ± {sd:.3f} ({', '.join(f'{v:.3f}' for v in vals)})"
-lines = ["# Strong input noise and the sim-to-real gap: the shipped default, fine-tuned with and without it", "",
+lines = ["# Strong input noise and the sim-to-real gap: the default of 2026-12-18, fine-tuned with and without it", "",
          "Written by `scripts/experiments/noise_transfer.sh` (do not edit by hand). "
          f"Budget: `{budget}`. Real KITTI clip frames 0–14 (Velodyne, never trained on), median-scaled unless "
          "said; TinyCity road test: 100 images of its test drives. Mean ± sample sd over seeds (each seed in brackets).", "",
