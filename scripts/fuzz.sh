@@ -11,13 +11,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${SECONDS_EACH:-60}
-TARGETS=${TARGETS:-"kitti_text image_decode checkpoint train_config npy"}
+TARGETS=${TARGETS:-"kitti_text image_decode checkpoint train_config npy server_config"}
 OUT=${OUT:-out/fuzz}
 SUPP="$PWD/fuzz/lsan.supp"  # leaks in third-party code, each explained there
 CXX=${CXX:-clang++}
 command -v "$CXX" > /dev/null || { echo "fuzz: $CXX not found (apt-get install clang)"; exit 2; }
 mkdir -p "$OUT"
-FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I. $(pkg-config --cflags opencv4) -isystem /usr/include/torch/csrc/api/include"
+FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I. -Ibuild/proto_gen $(pkg-config --cflags opencv4) -isystem /usr/include/torch/csrc/api/include"
 
 sources() {
   case "$1" in
@@ -26,6 +26,9 @@ sources() {
     train_config) echo "trainer/train/config.cc core/util/option_table.cc trainer/adversarial/probe_noise.cc trainer/adversarial/perturbation.cc trainer/data/samples.cc core/util/status.cc core/util/utf8.cc core/io/file.cc core/io/image.cc core/metrics/depth_errors.cc core/kitti/calib.cc core/kitti/layout.cc core/kitti/poses.cc core/kitti/split.cc" ;;
     npy) echo "core/io/npy.cc core/util/status.cc core/io/file.cc" ;;
     checkpoint) echo "core/checkpoint/checkpoint.cc core/checkpoint/metadata.cc core/checkpoint/torch_save_reader.cc core/checkpoint/torch_save_writer.cc core/model/architecture.cc core/util/sha256.cc core/util/status.cc core/io/file.cc" ;;
+    # Instrumented: the option table and the server's options; the rest (the probe's and the
+    # estimator's validation) comes uninstrumented from the CMake build's static libraries.
+    server_config) echo "server/config/server_options.cc core/util/option_table.cc core/util/utf8.cc" ;;
     *) echo "unknown target $1" >&2; exit 2 ;;
   esac
 }
@@ -36,6 +39,10 @@ libs() {
     checkpoint) echo "-ltorch -ltorch_cpu -lc10 -lcrypto" ;;
     npy) echo "-ltorch -ltorch_cpu -lc10" ;;
     train_config) echo "-lyaml-cpp -lfmt -ltorch -ltorch_cpu -lc10 -lopencv_core -lopencv_imgproc -lopencv_imgcodecs" ;;
+    server_config)  # needs build/ (cmake --build build --target scat_server)
+      echo "-Wl,--start-group build/server/libscat_server.a build/proto/libscat_proto.a build/core/libscat_core.a -Wl,--end-group" \
+        "$(pkg-config --libs grpc++ protobuf opencv4) -lprometheus-cpp-pull -lprometheus-cpp-core -lyaml-cpp -lspdlog -lfmt" \
+        "-ltorch -ltorch_cpu -lc10 -lcrypto -lpthread" ;;
   esac
 }
 
@@ -60,6 +67,11 @@ seed() {  # writes a seed corpus for target $1 into $2 (kept if it exists)
     npy)  # numpy's own files when numpy is there, else a hand-made one
       /usr/bin/python3 -c "import numpy as np; np.save('$2/f4.npy', np.arange(12, dtype='<f4').reshape(3, 4)); np.save('$2/u2.npy', np.arange(5, dtype='<u2')); np.save('$2/i8.npy', np.arange(3))" 2>/dev/null ||
         printf '\x93NUMPY\x01\x00\x76\x00{"descr": "<f4"}' > "$2/header.npy"
+      ;;
+    server_config)  # the docs' example in flow style, dotted keys, and the defaults as --print-config writes them
+      printf 'model:   { path: models/default.ckpt, watch_interval_seconds: 5 }\nserver:  { port: 50051, tls_cert_file: server.pem }\nprobe:   { interval_seconds: 300, corruptions: [fog, snow], severities: [1, 3, 5] }\n' > "$2/flow.yaml"
+      printf 'server.port: 6000\nmetrics.port: -1\nmodel.precision: auto\nprobe.seed: 7\n' > "$2/dotted.yaml"
+      build/bin/scat-serve --print-config --model m.ckpt > "$2/defaults.yaml" 2>/dev/null || true
       ;;
     checkpoint)  # a real .ckpt's container and a real torch.save zip, small (see tests/fuzz/checkpoint)
       SCAT_FUZZ_SEED_DIR="$2" build/bin/test_fuzz_checkpoint > /dev/null 2>&1 || printf 'SCATCKPT' > "$2/magic.ckpt"

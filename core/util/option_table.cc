@@ -293,11 +293,16 @@ std::string ToYaml(const std::vector<BoundOption>& bound) {
     if (std::holds_alternative<std::string*>(b.field)) {
       text = YAML::Dump(YAML::Node(*std::get<std::string*>(b.field)));
       if (text.empty()) text = "\"\"";
-    } else if (IsList(b.field)) {
-      text = "[";
-      const std::vector<std::string> items = SplitList(Format(b.field));
-      for (size_t i = 0; i < items.size(); ++i) text += (i ? ", " : "") + YAML::Dump(YAML::Node(items[i]));
-      text += "]";
+    } else if (IsList(b.field)) {  // a flow sequence, each item quoted as YAML needs
+      YAML::Node seq(YAML::NodeType::Sequence);
+      if (std::holds_alternative<std::vector<std::string>*>(b.field)) {
+        for (const auto& v : *std::get<std::vector<std::string>*>(b.field)) seq.push_back(v);
+      } else {
+        for (int v : *std::get<std::vector<int>*>(b.field)) seq.push_back(v);
+      }
+      YAML::Emitter e;
+      e << YAML::Flow << seq;
+      text = e.c_str();
     } else {
       text = Format(b.field);
     }

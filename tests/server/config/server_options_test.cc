@@ -144,6 +144,18 @@ TEST(ServerOptions, OneTableForYamlFlagsOverridesAndTheDocs) {
   EXPECT_TRUE(scat::testing::GeneratedDocsBlockIs("docs/server.md", "server-options", table.Markdown()));
 }
 
+// Found by the server_config fuzz replay: a list item that YAML must quote in a flow
+// sequence ("ll]") made --print-config write YAML that does not load.
+TEST(ServerOptions, PrintedListsQuoteWhatYamlNeeds) {
+  const auto& table = ServerOptionTable();
+  ServerOptions o;
+  ASSERT_TRUE(ApplyYamlText("probe:\n  corruptions: ll]\n", &o).ok());
+  ASSERT_EQ(o.probe.corruptions, (std::vector<std::string>{"ll]"}));
+  ServerOptions back;
+  ASSERT_TRUE(ApplyYamlText(table.ToYaml(o), &back).ok()) << table.ToYaml(o);
+  EXPECT_EQ(back.probe.corruptions, o.probe.corruptions);
+}
+
 // model.precision: read from YAML and checked before any model is loaded; bf16 only where
 // the CPU has native bfloat16.
 TEST(ServerOptions, PrecisionIsValidated) {
