@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${SECONDS_EACH:-60}
-TARGETS=${TARGETS:-"kitti_text image_decode checkpoint train_config npy server_config"}
+TARGETS=${TARGETS:-"kitti_text image_decode checkpoint train_config npy server_config request"}
 OUT=${OUT:-out/fuzz}
 SUPP="$PWD/fuzz/lsan.supp"  # leaks in third-party code, each explained there
 CXX=${CXX:-clang++}
@@ -29,6 +29,9 @@ sources() {
     # Instrumented: the option table and the server's options; the rest (the probe's and the
     # estimator's validation) comes uninstrumented from the CMake build's static libraries.
     server_config) echo "server/config/server_options.cc core/util/option_table.cc core/util/utf8.cc" ;;
+    # Instrumented: the request conversion, image decoding and the sweep's rules; the generated
+    # protobuf code and the rest from the CMake build's static libraries.
+    request) echo "server/rpc/proto_convert.cc core/io/image.cc core/metrics/robustness_sweep.cc" ;;
     *) echo "unknown target $1" >&2; exit 2 ;;
   esac
 }
@@ -39,7 +42,7 @@ libs() {
     checkpoint) echo "-ltorch -ltorch_cpu -lc10 -lcrypto" ;;
     npy) echo "-ltorch -ltorch_cpu -lc10" ;;
     train_config) echo "-lyaml-cpp -lfmt -ltorch -ltorch_cpu -lc10 -lopencv_core -lopencv_imgproc -lopencv_imgcodecs" ;;
-    server_config)  # needs build/ (cmake --build build --target scat_server)
+    server_config | request)  # needs build/ (cmake --build build --target scat_server)
       echo "-Wl,--start-group build/server/libscat_server.a build/proto/libscat_proto.a build/core/libscat_core.a -Wl,--end-group" \
         "$(pkg-config --libs grpc++ protobuf opencv4) -lprometheus-cpp-pull -lprometheus-cpp-core -lyaml-cpp -lspdlog -lfmt" \
         "-ltorch -ltorch_cpu -lc10 -lcrypto -lpthread" ;;
@@ -72,6 +75,10 @@ seed() {  # writes a seed corpus for target $1 into $2 (kept if it exists)
       printf 'model:   { path: models/default.ckpt, watch_interval_seconds: 5 }\nserver:  { port: 50051, tls_cert_file: server.pem }\nprobe:   { interval_seconds: 300, corruptions: [fog, snow], severities: [1, 3, 5] }\n' > "$2/flow.yaml"
       printf 'server.port: 6000\nmetrics.port: -1\nmodel.precision: auto\nprobe.seed: 7\n' > "$2/dotted.yaml"
       build/bin/scat-serve --print-config --model m.ckpt > "$2/defaults.yaml" 2>/dev/null || true
+      ;;
+    request)  # the replay test's valid requests (encoded, raw RGB/BGR with padding, a stress test)
+      SCAT_FUZZ_SEED_DIR="$2" build/bin/test_server_grpc --gtest_filter='RequestFuzzReplay.*' > /dev/null 2>&1 || true
+      [ -n "$(ls -A "$2")" ] || printf '\x0a\x00' > "$2/empty_image.bin"
       ;;
     checkpoint)  # a real .ckpt's container and a real torch.save zip, small (see tests/fuzz/checkpoint)
       SCAT_FUZZ_SEED_DIR="$2" build/bin/test_fuzz_checkpoint > /dev/null 2>&1 || printf 'SCATCKPT' > "$2/magic.ckpt"

@@ -28,13 +28,19 @@ StatusOr<DecodedFrame> DecodeFrame(const pb::Image& image, int64_t max_pixels) {
       const pb::RawImage& raw = image.raw();
       const int64_t w = raw.width(), h = raw.height();
       if (w == 0 || h == 0) return InvalidArgumentError("raw image has zero width or height");
+      // Each side first: two uint32 sides multiply past int64 (found by reading for the
+      // request fuzz target: 2^32-1 squared wrapped negative and passed the pixel limit).
+      const int64_t max_side = ImageLimits{}.max_side;
+      if (w > max_side || h > max_side)
+        return OutOfRangeError("raw image of " + std::to_string(w) + "x" + std::to_string(h) + " has a side over " +
+                               std::to_string(max_side) + " pixels");
       if (w * h > max_pixels)
         return OutOfRangeError("frame of " + std::to_string(w) + "x" + std::to_string(h) + " = " +
                                std::to_string(w * h) + " pixels is over the limit of " +
                                std::to_string(max_pixels));
       if (raw.format() != pb::PIXEL_FORMAT_RGB8 && raw.format() != pb::PIXEL_FORMAT_BGR8)
         return InvalidArgumentError("raw image needs format PIXEL_FORMAT_RGB8 or PIXEL_FORMAT_BGR8");
-      const int64_t stride = raw.stride() == 0 ? w * 3 : raw.stride();
+      const int64_t stride = raw.stride() == 0 ? w * 3 : raw.stride();  // ≤ 2^32: stride x h fits int64
       if (stride < w * 3)
         return InvalidArgumentError("raw image stride " + std::to_string(stride) + " is below width x 3 = " +
                                     std::to_string(w * 3));
@@ -61,6 +67,15 @@ cv::Mat ToRgb(const DecodedFrame& frame) {
 }
 
 StatusOr<cv::Mat> DecodeDepthPng16(const std::string& bytes) {
+  // The header's size is checked before anything is decoded: a few hundred bytes of PNG can
+  // declare a 100000 x 100000 image, which imdecode would allocate.
+  auto size = ProbeImageSize(bytes);
+  if (!size.ok()) return InvalidArgumentError("ground truth does not decode as an image: " + size.status().message());
+  const ImageLimits limits;
+  if (size->width > limits.max_side || size->height > limits.max_side ||
+      int64_t{size->width} * size->height > limits.max_pixels)
+    return OutOfRangeError("ground truth of " + std::to_string(size->width) + "x" + std::to_string(size->height) +
+                           " is over the image limits");
   cv::Mat png;
   try {
     png = cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), cv::IMREAD_UNCHANGED);
