@@ -8,7 +8,8 @@ the sources at test time, so a renamed health service, config key, flag or metri
 - every object has apiVersion, kind, metadata.name, one namespace per overlay, no Secret;
   every component under deploy/k8s/components is used by an overlay (so it is rendered);
 - scat-serve's command line, as the image's ENTRYPOINT (deploy/docker/Dockerfile) builds it
-  from the container's env and args, uses only flags serve_main.cc defines; its --port and
+  from the container's env and args, uses only flags scat-serve defines (its option table in
+  server/config/server_options.cc and serve_main.cc); its --port and
   --metrics-port equal the container ports, the probes' ports and the Services' target ports;
 - without TLS the startup/readiness/liveness probes are native gRPC probes whose `service:`
   names are those server/ registers with SetServingStatus (readiness and startup on the one
@@ -88,13 +89,18 @@ client_services = set(re.findall(r'HealthCheck\("([^"]*)"', client_health.group(
 if not client_services & ready_services:
     fail(f"`scat-client health` checks {sorted(client_services)}, none of the readiness services {sorted(ready_services)}")
 
-# Config sections and keys: {"section", {{"key", Set(...)}, ...}} in server_options.cc.
+# Config keys and flags: the option table in server_options.cc, one entry per option:
+#   F("section.key", &O::member, "--flag" or "", "description")  or
+#   At("section.key", [](O& o) -> OptionField { return &o.nested.member; }, "--flag" or "", ...)
 opts_cc = src("server/config/server_options.cc")
 config_keys = {}
-section_starts = [(m.start(), m.group(1)) for m in re.finditer(r'\{"(\w+)",\s*\{\{', opts_cc)]
-for i, (pos, section) in enumerate(section_starts):
-    end = section_starts[i + 1][0] if i + 1 < len(section_starts) else len(opts_cc)
-    config_keys[section] = set(re.findall(r'\{"(\w+)",\s*Set\(', opts_cc[pos:end]))
+table_flags = {}  # flag -> the member it sets
+for m in re.finditer(r'\b(?:F|At)\(\s*"(\w+)\.(\w+)",\s*(?:&O::(\w+)|\[\]\(O& o\) -> OptionField \{ return &o\.([\w.]+); \}),'
+                     r'\s*"(--[a-z0-9-]+)?"', opts_cc):
+    section, key, member, path, flag = m.groups()
+    config_keys.setdefault(section, set()).add(key)
+    if flag:
+        table_flags[flag] = member or path.split(".")[-1]
 if not config_keys.get("server") or "drain_grace_seconds" not in config_keys["server"]:
     fail("cannot read the config keys from server/config/server_options.cc")
 
@@ -109,11 +115,16 @@ def default_of(field):
     return float(m.group(1))
 
 
+# scat-serve's flags: the table's (a bool option's flag takes no value) and serve_main.cc's own.
 serve_main = src("server/serve_main.cc")
-value_flags = set(re.findall(r'add_option\("(--[a-z0-9-]+)"', serve_main))
+option_headers = "".join(src(h) for h in ["server/config/server_options.h", "server/engine/batcher.h",
+                                             "server/probe/live_probe.h", "core/estimator/depth_estimator.h"])
 bool_flags = set(re.findall(r'add_flag\("(--[a-z0-9-]+)"', serve_main))
-if "--port" not in value_flags or "--tls-cert" not in value_flags:
-    fail("cannot read scat-serve's flags from server/serve_main.cc")
+value_flags = set(re.findall(r'add_option\("(--[a-z0-9-]+)"', serve_main))
+for flag, member in table_flags.items():
+    (bool_flags if re.search(rf"\bbool\s+{member}\b", option_headers) else value_flags).add(flag)
+if "--port" not in value_flags or "--tls-cert" not in value_flags or "--tls-require-client-cert" not in bool_flags:
+    fail("cannot read scat-serve's flags from server/config/server_options.cc and server/serve_main.cc")
 
 metrics_cc = src("server/metrics/metrics_reporter.cc")
 metric_names = set(re.findall(r'\.Name\("(\w+)"\)', metrics_cc))
