@@ -22,4 +22,18 @@ inline void WriteTinyTrainingSet(const std::string& dir) {
   ASSERT_TRUE(WriteFileAtomic(dir + "/train.txt", split).ok());
 }
 
+// A suite over one such set, made once per suite in a temporary folder (dir_) and removed after.
+class TinyTrainingSetTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    WriteTinyTrainingSet(dir_->path());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  inline static TempDir* dir_ = nullptr;
+};
+
 }  // namespace scat::testing

@@ -112,16 +112,8 @@ TEST(CollectiveTest, TorchrunVariablesAreRead) {
 
 std::string Bin(const std::string& name) { return testing::BinDir() + "/" + name; }
 
-class DistributedTrainTest : public ::testing::Test {
+class DistributedTrainTest : public testing::TinyTrainingSetTest {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new testing::TempDir();
-    testing::WriteTinyTrainingSet(dir_->path());
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
 
   // Stereo-only baseline (no pose network) with the depth network's batch norm frozen and no
   // tie-break noise: nothing in a step depends on how the batch is split, so two ranks with
@@ -143,10 +135,7 @@ class DistributedTrainTest : public ::testing::Test {
       for (auto& [n, t] : c->tensors) m[n] = t;
     return m;
   }
-
-  static testing::TempDir* dir_;
 };
-testing::TempDir* DistributedTrainTest::dir_ = nullptr;
 
 TEST_F(DistributedTrainTest, TwoRanksGiveTheWeightsOfOneProcessWithTheGlobalBatch) {
   const std::string one = *dir_ / "one", two = *dir_ / "two";

@@ -23,16 +23,8 @@ namespace fs = std::filesystem;
 
 std::string Bin(const std::string& name) { return testing::BinDir() + "/" + name; }
 
-class ResumeTest : public ::testing::Test {
+class ResumeTest : public testing::TinyTrainingSetTest {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new testing::TempDir();
-    testing::WriteTinyTrainingSet(dir_->path());
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
-  }
 
   // 12 samples, batch 2: 6 steps per epoch, so 10 steps cross an epoch boundary.
   static std::string Args(const std::string& out) {
@@ -84,10 +76,7 @@ class ResumeTest : public ::testing::Test {
     EXPECT_GT(compared, 400);  // depth, pose and Adam moments
     EXPECT_EQ(a->metadata.hyperparameters["resume"], b->metadata.hyperparameters["resume"]);
   }
-
-  static testing::TempDir* dir_;
 };
-testing::TempDir* ResumeTest::dir_ = nullptr;
 
 TEST_F(ResumeTest, KilledAndResumedEqualsUninterrupted) {
   const std::string a = *dir_ / "a", b = *dir_ / "b", c = *dir_ / "c";
