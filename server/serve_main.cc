@@ -68,10 +68,7 @@ int main(int argc, char** argv) {
     std::fputs(table.ToYaml(options).c_str(), stdout);
     return 0;
   }
-  if (Status s = options.Validate(); !s.ok()) {
-    spdlog::error("event=startup_failed error=\"{}\"", s.ToString());
-    return 2;
-  }
+  if (Status s = options.Validate(); !s.ok()) return startup_failed(s);
 
   const int torch_threads = ConfigureTorchThreads(options.torch_threads);
   spdlog::info("event=torch_threads threads={}", torch_threads);

@@ -6,24 +6,10 @@
 #include <set>
 
 #include "core/corrupt/corruption.h"
+#include "core/util/text_list.h"
 
 namespace scat::metrics {
 namespace {
-
-std::vector<std::string> SplitCommas(std::string_view s) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= s.size()) {
-    size_t end = s.find(',', start);
-    if (end == std::string_view::npos) end = s.size();
-    std::string item(s.substr(start, end - start));
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (!item.empty()) out.push_back(item);
-    start = end + 1;
-  }
-  return out;
-}
 
 size_t TableRank(const std::string& name) {
   const auto& all = corrupt::ListCorruptions();
@@ -63,7 +49,7 @@ StatusOr<SweepSpec> ResolveSweep(const std::vector<std::string>& corruptions, co
 
 StatusOr<std::vector<std::string>> ParseCorruptionList(std::string_view list) {
   if (list.empty() || list == "all") return ResolveSweep({}, {1}).value().corruptions;
-  const std::vector<std::string> names = SplitCommas(list);
+  const std::vector<std::string> names = SplitCommaList(list);
   if (names.empty()) return InvalidArgumentError("no corruptions in '" + std::string(list) + "'");
   ASSIGN_OR_RETURN(SweepSpec spec, ResolveSweep(names, {1}));
   return spec.corruptions;
@@ -72,7 +58,7 @@ StatusOr<std::vector<std::string>> ParseCorruptionList(std::string_view list) {
 StatusOr<std::vector<int>> ParseSeverityList(std::string_view list) {
   if (list.empty() || list == "all") return std::vector<int>{1, 2, 3, 4, 5};
   std::vector<int> out;
-  for (const std::string& item : SplitCommas(list)) {
+  for (const std::string& item : SplitCommaList(list)) {
     int a = 0, b = 0;
     char tail = 0;
     if (std::sscanf(item.c_str(), "%d-%d%c", &a, &b, &tail) == 2) {

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "core/util/text_list.h"
 #include "core/util/utf8.h"
 
 namespace scat::options {
@@ -25,17 +26,6 @@ std::string FormatDouble(double d) {
   os.precision(17);
   os << d;
   return os.str();
-}
-
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
 }
 
 Status BadValue(const std::string& key, const std::string& text, const char* what) {
@@ -196,12 +186,12 @@ Status Parse(const OptionField& f, const std::string& key, const std::string& te
       return Status::Ok();
     case 6: {
       RETURN_IF_ERROR(CheckText(key, text));
-      *std::get<std::vector<std::string>*>(f) = SplitList(text);
+      *std::get<std::vector<std::string>*>(f) = SplitCommaList(text);
       return Status::Ok();
     }
     default: {
       std::vector<int> out;
-      for (const std::string& item : SplitList(text)) {
+      for (const std::string& item : SplitCommaList(text)) {
         ASSIGN_OR_RETURN(long long x, ParseInteger(key, item, INT32_MIN, INT32_MAX, "a 32-bit integer"));
         out.push_back(static_cast<int>(x));
       }

@@ -3,9 +3,9 @@
 #include <torch/torch.h>
 
 #include <algorithm>
-#include <sstream>
 
 #include "core/metrics/depth_errors.h"
+#include "core/util/text_list.h"
 
 namespace scat::adversarial {
 namespace {
@@ -29,13 +29,8 @@ const std::vector<std::string>& ProbeNoiseFamilies() {
 
 StatusOr<std::vector<std::string>> ParseProbeNoise(const std::string& list) {
   std::vector<std::string> out = {"white"};
-  std::stringstream in(list);
-  std::string item;
   bool white_named = false;
-  while (std::getline(in, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (item.empty()) continue;
+  for (const std::string& item : SplitCommaList(list)) {
     const auto& known = ProbeNoiseFamilies();
     if (std::find(known.begin(), known.end(), item) == known.end()) {
       return InvalidArgumentError("unknown probe noise '" + item + "' (white, grey, shift, low8, low32, gradient)");

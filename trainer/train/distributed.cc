@@ -22,6 +22,21 @@ StatusOr<long> EnvNumber(const char* name, long fallback, long lo, long hi) {
   return n;
 }
 
+// The tensors flattened into one vector of `dtype` (one collective for all), and back.
+torch::Tensor Pack(const std::vector<torch::Tensor>& tensors, size_t begin, size_t end, torch::ScalarType dtype) {
+  std::vector<torch::Tensor> flat;
+  for (size_t k = begin; k < end; ++k) flat.push_back(tensors[k].detach().reshape({-1}).to(dtype));
+  return torch::cat(flat);
+}
+void Unpack(const torch::Tensor& packed, const std::vector<torch::Tensor>& tensors, size_t begin, size_t end) {
+  int64_t offset = 0;
+  for (size_t k = begin; k < end; ++k) {
+    const int64_t n = tensors[k].numel();
+    tensors[k].detach().copy_(packed.narrow(0, offset, n).view(tensors[k].sizes()));
+    offset += n;
+  }
+}
+
 }  // namespace
 
 StatusOr<DistributedOptions> DistributedOptionsFromEnv() {
@@ -88,21 +103,14 @@ Status Collective::Average(const std::vector<torch::Tensor>& tensors) {
     // One bucket: consecutive tensors up to bucket_bytes (at least one).
     size_t j = i;
     int64_t bytes = 0;
-    std::vector<torch::Tensor> flat;
     while (j < tensors.size() && (j == i || bytes + tensors[j].numel() * 4 <= options_.bucket_bytes)) {
       bytes += tensors[j].numel() * 4;
-      flat.push_back(tensors[j].detach().reshape({-1}).to(torch::kFloat));
       ++j;
     }
-    std::vector<at::Tensor> bucket = {torch::cat(flat)};
+    std::vector<at::Tensor> bucket = {Pack(tensors, i, j, torch::kFloat)};
     RETURN_IF_ERROR(AllReduce(bucket, c10d::ReduceOp::SUM, "gradient all-reduce"));
     bucket[0].div_(static_cast<double>(options_.world_size));
-    int64_t offset = 0;
-    for (size_t k = i; k < j; ++k) {
-      const int64_t n = tensors[k].numel();
-      tensors[k].copy_(bucket[0].narrow(0, offset, n).view(tensors[k].sizes()));
-      offset += n;
-    }
+    Unpack(bucket[0], tensors, i, j);
     i = j;
   }
   return Status::Ok();
@@ -121,10 +129,18 @@ StatusOr<double> Collective::Mean(double value) {
   return t[0].item<double>() / options_.world_size;
 }
 
-StatusOr<bool> Collective::Any(bool value) {
-  std::vector<at::Tensor> t = {torch::full({1}, value ? 1 : 0, torch::kInt)};
+StatusOr<std::vector<bool>> Collective::Any(const std::vector<bool>& values) {
+  std::vector<int> ints(values.begin(), values.end());
+  std::vector<at::Tensor> t = {torch::tensor(ints, torch::kInt)};
   RETURN_IF_ERROR(AllReduce(t, c10d::ReduceOp::MAX, "flag all-reduce"));
-  return t[0].item<int>() != 0;
+  std::vector<bool> out;
+  for (int64_t i = 0; i < t[0].numel(); ++i) out.push_back(t[0][i].item<int>() != 0);
+  return out;
+}
+
+StatusOr<bool> Collective::Any(bool value) {
+  ASSIGN_OR_RETURN(const std::vector<bool> any, Any(std::vector<bool>{value}));
+  return any[0];
 }
 
 Status Collective::Broadcast(const std::vector<torch::Tensor>& tensors) {
@@ -132,9 +148,7 @@ Status Collective::Broadcast(const std::vector<torch::Tensor>& tensors) {
   if (tensors.empty()) return Status::Ok();
   // One message: every tensor packed into a float64 vector (exact for float32 values and
   // for integer counters below 2^53, such as batch norm's num_batches_tracked).
-  std::vector<torch::Tensor> flat;
-  for (const auto& t : tensors) flat.push_back(t.detach().reshape({-1}).to(torch::kDouble));
-  std::vector<at::Tensor> packed = {torch::cat(flat)};
+  std::vector<at::Tensor> packed = {Pack(tensors, 0, tensors.size(), torch::kDouble)};
   try {
     c10d::BroadcastOptions bo;
     bo.rootRank = 0;
@@ -144,12 +158,7 @@ Status Collective::Broadcast(const std::vector<torch::Tensor>& tensors) {
     return UnavailableError("broadcast from rank 0 failed on rank " + std::to_string(options_.rank) +
                             " (a peer stopped or timed out): " + e.what());
   }
-  int64_t offset = 0;
-  for (const auto& t : tensors) {
-    const int64_t n = t.numel();
-    t.detach().copy_(packed[0].narrow(0, offset, n).view(t.sizes()));
-    offset += n;
-  }
+  Unpack(packed[0], tensors, 0, tensors.size());
   return Status::Ok();
 }
 

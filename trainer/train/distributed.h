@@ -73,6 +73,8 @@ class Collective {
   StatusOr<double> Mean(double value);
   // True on every rank when it is true on any (a stop request, a time limit).
   StatusOr<bool> Any(bool value);
+  // The same for several flags in one all-reduce (element by element).
+  StatusOr<std::vector<bool>> Any(const std::vector<bool>& values);
   // Rank 0's values copied into `tensors` on every rank, in place (one message for all).
   Status Broadcast(const std::vector<torch::Tensor>& tensors);
   // Whether `tensors` hold the same values on every rank (their sum and sum of squares

@@ -18,6 +18,7 @@
 #include "core/kitti/split.h"
 #include "core/metrics/robustness_sweep.h"
 #include "core/util/threads.h"
+#include "trainer/train/self_supervised.h"
 
 namespace scat::train {
 namespace fs = std::filesystem;
@@ -207,10 +208,7 @@ StatusOr<std::unique_ptr<Trainer>> Trainer::Create(const TrainConfig& config, co
   t->depth_->to(t->device_);
   if (t->pose_) t->pose_->to(t->device_);
   if (t->collective_) {  // every rank starts from rank 0's weights and batch-norm statistics
-    std::vector<torch::Tensor> state = t->depth_->parameters();
-    if (t->pose_) {
-      for (const auto& p : t->pose_->parameters()) state.push_back(p);
-    }
+    std::vector<torch::Tensor> state = NetworkParameters(t->depth_, t->pose_);
     for (const auto& b : t->Buffers()) state.push_back(b);
     RETURN_IF_ERROR(t->collective_->Broadcast(state));
   }
@@ -510,14 +508,15 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
         for (const auto& [k, v] : stats.extra) r.extra[k] = v;
         const double eta = run_s / static_cast<double>(global_step_ - first_step) * static_cast<double>(total - global_step_);
         const std::string line = ProgressLine(r, total, eta);
-        if (!lead()) {
-        } else if (tty) {
-          std::fprintf(stderr, "\r%s", line.c_str());
-          if (last_step) std::fprintf(stderr, "\n");
-        } else {
-          std::fprintf(stderr, "%s\n", line.c_str());
+        if (lead()) {  // rank 0 reports for the run
+          if (tty) {
+            std::fprintf(stderr, "\r%s", line.c_str());
+            if (last_step) std::fprintf(stderr, "\n");
+          } else {
+            std::fprintf(stderr, "%s\n", line.c_str());
+          }
+          std::fflush(stderr);
         }
-        std::fflush(stderr);
         RETURN_IF_ERROR(append(r.ToJson()));
         window_start = now;
         window_wait = window_fwd = window_bwd = window_opt = window_loss = 0;
@@ -527,15 +526,12 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
       bool time_up = config_.time_limit_minutes > 0 &&
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count() >
                          60.0 * config_.time_limit_minutes;
-      if (collective_) {  // the ranks stop together, at the same step
-        ASSIGN_OR_RETURN(interrupted, collective_->Any(interrupted));
-        ASSIGN_OR_RETURN(time_up, collective_->Any(time_up));
+      if (collective_) {  // the ranks stop together, at the same step (one all-reduce)
+        ASSIGN_OR_RETURN(const std::vector<bool> any, collective_->Any({interrupted, time_up}));
+        interrupted = any[0];
+        time_up = any[1];
         if (config_.dist_check_every_steps > 0 && global_step_ % config_.dist_check_every_steps == 0) {
-          std::vector<torch::Tensor> weights = depth_->parameters();
-          if (pose_) {
-            for (const auto& p : pose_->parameters()) weights.push_back(p);
-          }
-          ASSIGN_OR_RETURN(const bool same, collective_->Identical(weights));
+          ASSIGN_OR_RETURN(const bool same, collective_->Identical(NetworkParameters(depth_, pose_)));
           if (!same) return InternalError("the ranks' weights differ at step " + std::to_string(global_step_));
         }
       }

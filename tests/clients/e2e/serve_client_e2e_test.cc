@@ -283,20 +283,6 @@ TEST_F(ServeClientE2E, ClientsMetricsAndCleanStop) {
   EXPECT_NE(ReadText(log_).find("event=stopped"), std::string::npos);
 }
 
-// A free loopback TCP port (bound and released; good enough for a test).
-int FreePort() {
-  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
 // What an operator's generic tool sees over server reflection: `buf curl --list-methods` (npm
 // @bufbuild/buf, installed by scripts/setup.sh) must describe every service reflection lists
 // (it once failed on grpc.health.v1.Health, whose descriptors gRPC's built-in health service
@@ -402,7 +388,7 @@ TEST_F(ServeClientE2E, RoundRobinSpreadsCallsAndRoutesAroundAStoppedServer) {
 TEST_F(ServeClientE2E, PrometheusServerScrapesTheMetricsPort) {
   const std::string prom = "/usr/bin/prometheus";
   if (!fs::exists(prom)) GTEST_SKIP() << "no " << prom << " (scripts/setup.sh installs Debian's prometheus)";
-  const int web_port = FreePort();
+  const int web_port = testing::FreeLoopbackPort();
   const std::string config = tmp_ / "prometheus.yml";
   std::ofstream(config) << "global:\n  scrape_interval: 1s\n  scrape_timeout: 1s\n"
                         << "scrape_configs:\n  - job_name: scatdepth\n    static_configs:\n"

@@ -26,18 +26,6 @@ namespace scat::train {
 namespace {
 namespace fs = std::filesystem;
 
-int FreePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  EXPECT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len), 0);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
 DistributedOptions Rank(int rank, int port) {
   DistributedOptions o;
   o.rank = rank;
@@ -49,7 +37,7 @@ DistributedOptions Rank(int rank, int port) {
 }
 
 TEST(CollectiveTest, TwoRanksAverageMeanAgreeAndBroadcast) {
-  const int port = FreePort();
+  const int port = testing::FreeLoopbackPort();
   auto run = [&](int rank, std::vector<std::string>* failures) {
     auto c = Collective::Connect(Rank(rank, port));
     if (!c.ok()) return failures->push_back(c.status().ToString());
@@ -80,7 +68,7 @@ TEST(CollectiveTest, TwoRanksAverageMeanAgreeAndBroadcast) {
 }
 
 TEST(CollectiveTest, ARankWhosePeersNeverComeIsUnavailable) {
-  DistributedOptions o = Rank(1, FreePort());  // nobody starts rank 0's store
+  DistributedOptions o = Rank(1, testing::FreeLoopbackPort());  // nobody starts rank 0's store
   o.timeout = std::chrono::seconds(2);
   auto c = Collective::Connect(o);
   EXPECT_EQ(c.status().code(), StatusCode::kUnavailable);
@@ -231,7 +219,7 @@ TEST_F(DistributedTrainTest, ScatModeKeepsTheRanksIdentical) {
 }
 
 TEST_F(DistributedTrainTest, AKilledRankStopsTheOtherWithAClearError) {
-  const int port = FreePort();
+  const int port = testing::FreeLoopbackPort();
   const std::string out = *dir_ / "killed";
   auto spawn = [&](int rank) {
     const std::string cmd = "RANK=" + std::to_string(rank) + " WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" +
