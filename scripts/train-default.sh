@@ -62,7 +62,7 @@ DRIVE=2011_09_26/2011_09_26_drive_clip_sync
 if [ -z "${SKIP_BUILD:-}" ]; then
   bash scripts/setup.sh
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD_DIR" -j "$(nproc)" --target scat-synth scat-train scat-eval scat-export scat-predict
+  cmake --build "$BUILD_DIR" -j "$(nproc)" --target scat-synth scat-train scat-eval scat-export scat-predict scat-inspect
 fi
 BIN="$BUILD_DIR/bin"
 mkdir -p "$OUT"
@@ -140,15 +140,7 @@ SCALE_ARGS=()
 if [ -n "$FIT_SCALE" ]; then
   "$BIN/scat-eval" --model "$MODEL" --data "$OUT/tinycity" --split "$OUT/tinycity/splits/val_files.txt" --gt annotated \
     --json "$OUT/scale_fit.json" > "$OUT/scale_fit.md"
-  "$BIN/scat-eval" --model "$MODEL" --data "$OUT/tinycity" --split "$OUT/tinycity/splits/val_files.txt" --gt annotated \
-    --no-median-scaling --json "$OUT/scale_fit_metric.json" > "$OUT/scale_fit_metric.md"
-  FITTED=$(/usr/bin/python3 - "$OUT/scale_fit.json" "$OUT/scale_fit_metric.md" <<'PY'
-import json, re, sys
-scale = json.load(open(sys.argv[1]))["scale"]["mean"]
-unit = float(re.search(r"depth_scale ([0-9.]+) m per unit", open(sys.argv[2]).read()).group(1))
-print(f"{scale * unit:.6f}")
-PY
-)
+  FITTED=$(/usr/bin/python3 scripts/fitted_scale.py "$BIN" "$MODEL" "$OUT/scale_fit.json")
   echo "served depth_scale fitted on TinyCity's validation drives: $FITTED m per unit"
   SCALE_ARGS=(--depth-scale "$FITTED")
 fi

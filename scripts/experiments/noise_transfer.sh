@@ -48,7 +48,7 @@ BUDGET="START=$START W=$W H=$H BATCH=$BATCH STEPS=$STEPS LR=$LR"
 
 if [ -z "${SKIP_BUILD:-}" ]; then
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD_DIR" -j "$(nproc)" --target scat-synth scat-train scat-eval
+  cmake --build "$BUILD_DIR" -j "$(nproc)" --target scat-synth scat-train scat-eval scat-export scat-inspect
 fi
 [ -d "$CLIP/$DRIVE" ] || { echo "needs the real KITTI clip at $CLIP" >&2; exit 2; }
 mkdir -p "$OUT/runs" "$OUT/eval" "$RESULTS_DIR"
@@ -95,13 +95,7 @@ evaluate() {  # checkpoint, name
     "$BIN/scat-eval" --model "$ck" --data "$DATA" --split "$DATA/splits/val_files.txt" --gt annotated \
       --json "$OUT/eval/$name.tinycity_val.json" > "$OUT/eval/$name.tinycity_val.log" 2>&1
     local fitted
-    fitted=$(/usr/bin/python3 - "$OUT/eval/$name.tinycity_val.json" "$OUT/eval/$name.clip_metric.log" <<'PY'
-import json, re, sys
-scale = json.load(open(sys.argv[1]))["scale"]["mean"]
-unit = float(re.search(r"depth_scale ([0-9.]+) m per unit", open(sys.argv[2]).read()).group(1))
-print(f"{scale * unit:.6f}")
-PY
-)
+    fitted=$(/usr/bin/python3 scripts/fitted_scale.py "$BIN" "$ck" "$OUT/eval/$name.tinycity_val.json")
     "$BIN/scat-export" --model "$ck" --output "$OUT/eval/$name.fitted.ckpt" --no-pose --depth-scale "$fitted" \
       > "$OUT/eval/$name.export.log" 2>&1
     "$BIN/scat-eval" --model "$OUT/eval/$name.fitted.ckpt" --data "$CLIP" --split "$CLIP_SPLIT" --gt velodyne \
