@@ -20,7 +20,13 @@ FileSignature SignatureOf(const std::string& path) {
 
 ModelWatcher::ModelWatcher(ModelManager* models, double interval_seconds)
     : models_(models), interval_seconds_(interval_seconds) {
-  thread_ = std::thread([this] { Loop(); });
+  // The served file's signature now, before the constructor returns: a replacement made right
+  // after the server is ready is a change to reload, not the baseline (taken at the first
+  // poll, one interval later, it hid such a replacement: WatchTest failed that way under load).
+  auto current = models_->Current();
+  std::string path = current ? current->path : std::string();
+  const FileSignature known = current ? SignatureOf(path) : FileSignature{};
+  thread_ = std::thread([this, path, known] { Loop(path, known); });
 }
 
 ModelWatcher::~ModelWatcher() { Stop(); }
@@ -39,10 +45,10 @@ int ModelWatcher::attempts() const {
   return attempts_;
 }
 
-void ModelWatcher::Loop() {
+void ModelWatcher::Loop(std::string path, FileSignature known) {
   const auto interval = std::chrono::duration<double>(interval_seconds_);
-  std::string path;             // the file the serving model came from
-  FileSignature known;          // its signature when loaded (or when a change was last tried)
+  // path: the file the serving model came from; known: its signature when the watch began or
+  // a change was last tried.
   // A new signature seen once, waiting to settle (a flag, not std::optional: GCC 12 -O3
   // warns about std::optional<FileSignature> here).
   bool has_pending = false;
@@ -52,7 +58,7 @@ void ModelWatcher::Loop() {
     lock.unlock();
     auto current = models_->Current();
     if (current) {
-      if (current->path != path) {  // first poll, or another file was loaded (admin reload)
+      if (current->path != path) {  // no model at the start, or another file was loaded (admin reload)
         path = current->path;
         known = SignatureOf(path);
         has_pending = false;

@@ -44,7 +44,7 @@ class ModelWatcher {
   int attempts() const;
 
  private:
-  void Loop();
+  void Loop(std::string path, FileSignature known);
 
   ModelManager* const models_;
   const double interval_seconds_;
