@@ -15,6 +15,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SCAT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SCAT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
+# Sanitizers for every target of ours (the Debian libraries stay uninstrumented):
+# address,undefined or thread; scripts/test.sh sets it from SCAT_SANITIZE (docs/hardening.md).
+set(SCAT_SANITIZE "" CACHE STRING "sanitizers, e.g. address,undefined or thread (empty: none)")
+if(SCAT_SANITIZE)
+  add_compile_options(-fsanitize=${SCAT_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${SCAT_SANITIZE})
+  if(SCAT_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+
 include(cmake/Ccache.cmake)
 include(cmake/Dependencies.cmake)
 include(cmake/ScatTargets.cmake)

@@ -6,7 +6,8 @@
 # ROUNDS times so that both see the same machine, with the same thread count. Prints each
 # round and the ratio of the medians: forward ms ours / twin (< 1: we are faster; with bf16
 # where the CPU has it, ours in bf16 against the twin's fp32) and training images/s ours / twin
-# (> 1: we are faster).
+# (> 1: we are faster); where the CPU has bf16, the training step in mixed precision too, ours
+# (train.precision=bf16) against the twin in fp32 and the twin under torch.autocast.
 #
 #   bench/compare_pytorch.sh                      # ROUNDS=3 THREADS=2 SIZES="320x96 640x192"
 #   ROUNDS=5 SIZES=320x96 bench/compare_pytorch.sh
@@ -45,7 +46,15 @@ for r in $(seq "$ROUNDS"); do
       --threads "$THREADS" | awk -v s="$size" '$1 == s && $3 == "baseline" {print $4}')
     twin=$("$PY" "$TWIN" train --width "$w" --height "$h" --batch 4 --steps "$STEPS" --threads "$THREADS" |
       "$PY" -c "import json,sys; print(json.load(sys.stdin)['images_per_s'])")
-    echo "train_$size $r ours_img_s $ours twin_img_s $twin" | tee -a "$OUT"
+    if [ "$bf16" = none ]; then
+      echo "train_$size $r ours_img_s $ours twin_img_s $twin" | tee -a "$OUT"
+    else  # mixed precision on both sides: train.precision=bf16 and the twin under torch.autocast
+      ours16=$("$BIN/bench-train-step" --sizes "$size" --modes baseline --layouts nchw --precisions bf16 --batch 4 \
+        --steps "$STEPS" --threads "$THREADS" | awk -v s="$size" '$1 == s && $3 == "baseline" {print $4}')
+      twin16=$("$PY" "$TWIN" train --width "$w" --height "$h" --batch 4 --steps "$STEPS" --threads "$THREADS" \
+        --precision bf16 | "$PY" -c "import json,sys; print(json.load(sys.stdin)['images_per_s'])")
+      echo "train_$size $r ours_img_s $ours twin_img_s $twin ours_bf16_img_s $ours16 twin_bf16_img_s $twin16" | tee -a "$OUT"
+    fi
   done
 done
 
@@ -74,4 +83,9 @@ for k, v in rows.items():
     twin = statistics.median(r["twin_img_s"] for r in v)
     print(f"  train {k[6:]} batch 4 baseline: ours {ours:.2f} img/s, PyTorch twin {twin:.2f} img/s: "
           f"ratio {ours / twin:.2f} (target >= 2)")
+    if "ours_bf16_img_s" in v[0]:
+        o16 = statistics.median(r["ours_bf16_img_s"] for r in v)
+        t16 = statistics.median(r["twin_bf16_img_s"] for r in v)
+        print(f"  train {k[6:]} batch 4 baseline, bf16 (mixed): ours {o16:.2f} img/s: {o16 / twin:.2f}x the twin's fp32, "
+              f"{o16 / t16:.2f}x the twin under autocast ({t16:.2f} img/s); {o16 / ours:.2f}x our fp32")
 PY

@@ -5,12 +5,13 @@
 //
 //   bench-train-step [--sizes 320x96,640x192] [--batch 4] [--steps 6] [--warmup 2]
 //                    [--threads 0] [--workers 2] [--layouts nchw,channels_last]
-//                    [--modes baseline,scat]
+//                    [--modes baseline,scat] [--precisions fp32,bf16]
 //
-// Per size, memory layout and mode: images/s and the share of wall time in data waiting,
+// Per size, memory layout, precision (train.precision; bf16 only where the CPU has it, shown
+// as "<layout>+bf16") and mode: images/s and the share of wall time in data waiting,
 // forward, backward and optimiser; `step_x` is the step's cost relative to the baseline mode
 // at the same size and layout in the same run (issue 6's target for scat: at most 2.5x).
-// The baseline for the layouts is the NCHW layout. Against eager PyTorch, measured in the same
+// The baseline for the layouts and precisions is NCHW in fp32. Against eager PyTorch, measured in the same
 // run: bench/compare_pytorch.sh (no constant measured elsewhere is printed here). The machine
 // is shared: CPU seconds are shown next to wall time.
 #include <sys/resource.h>
@@ -26,6 +27,7 @@
 
 #include "bench/bench_clock.h"
 #include "core/kitti/split.h"
+#include "core/model/precision.h"
 #include "core/synth/dataset_writer.h"
 #include "core/util/allocator.h"
 #include "core/util/threads.h"
@@ -79,13 +81,17 @@ void PrintOpTable(const torch::autograd::profiler::thread_event_lists& lists, in
 int main(int argc, char** argv) {
   std::printf("%s\n", scat::ConfigureAllocator().c_str());
   CLI::App app{"bench-train-step: training throughput of the baseline step"};
-  std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"}, modes = {"baseline"};
+  std::vector<std::string> sizes = {"320x96", "640x192"}, layouts = {"nchw", "channels_last"}, modes = {"baseline"},
+                           precisions = {"fp32"};
   int batch = 4, steps = 6, warmup = 2, threads = 0, workers = 2;
   std::string profile, frame_ids_text = "0,-1,1";
   int op_table = 0;
   app.add_option("--sizes", sizes, "training sizes WxH")->delimiter(',')->capture_default_str();
   app.add_option("--layouts", layouts, "nchw, channels_last")->delimiter(',')->capture_default_str();
   app.add_option("--modes", modes, "training modes (baseline first: the step_x reference)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--precisions", precisions, "train.precision values: fp32, bf16, auto")
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--batch", batch, "batch size")->capture_default_str();
@@ -99,6 +105,12 @@ int main(int argc, char** argv) {
                  "print the N ops with the most time (by name and input shapes) in the last timed step of each case");
   CLI11_PARSE(app, argc, argv);
   ConfigureTorchThreads(threads);
+  for (const auto& p : precisions) {
+    if (auto parsed = ParsePrecision(p); !parsed.ok()) {
+      std::fprintf(stderr, "--precisions: %s\n", parsed.status().ToString().c_str());
+      return 2;
+    }
+  }
   auto frame_ids = ParseFrameIds(frame_ids_text);
   if (!frame_ids.ok()) {
     std::fprintf(stderr, "%s\n", frame_ids.status().ToString().c_str());
@@ -142,7 +154,10 @@ int main(int argc, char** argv) {
     dopt.height = h;
     auto ds = std::make_shared<MonoDataset>(*samples, dopt);
     double nchw_rate = 0;
-    for (const auto& layout : layouts) {
+    for (const auto& layout : layouts)
+      for (const auto& precision : precisions) {
+      const bool reduced = *ParsePrecision(precision) != Precision::kFloat32;
+      const std::string variant = reduced ? layout + "+bf16" : layout;
       double baseline_rate = 0;
       for (const auto& mode_name : modes) {
         TrainConfig c;
@@ -151,6 +166,7 @@ int main(int argc, char** argv) {
         c.height = h;
         c.batch_size = batch;
         c.channels_last = layout == "channels_last";
+        c.precision = precision;
         Architecture arch;
         arch.width = w;
         arch.height = h;
@@ -208,10 +224,10 @@ int main(int argc, char** argv) {
         const double faults = static_cast<double>(MinorFaults() - faults0) / steps;
         const double rate = steps * batch / wall;
         const bool base = mode_name == "baseline";
-        if (layout == "nchw" && base) nchw_rate = rate;
+        if (layout == "nchw" && !reduced && base) nchw_rate = rate;
         if (base) baseline_rate = rate;
         std::printf("%-8s %-14s %-9s %9.2f %8.1f %5.0f%% %5.0f%% %5.0f%% %5.0f%% %7.2f %9.2f %8.0f\n", size.c_str(),
-                    layout.c_str(), mode_name.c_str(), rate, cpu, 100 * wait / wall, 100 * fwd / wall, 100 * bwd / wall,
+                    variant.c_str(), mode_name.c_str(), rate, cpu, 100 * wait / wall, 100 * fwd / wall, 100 * bwd / wall,
                     100 * opt / wall, baseline_rate > 0 ? baseline_rate / rate : 0.0,
                     base && nchw_rate > 0 ? rate / nchw_rate : 0.0, faults);
         std::fflush(stdout);

@@ -9,6 +9,9 @@ python3-torch, the way a user of the reference code runs it: same layers, losses
 Prints one JSON line: forward → ms per frame (median of --iters after 2 warm-up calls);
 train → images/s over --steps timed steps after --warmup (frames [0, -1, +1], 4 scales,
 auto-masking, min reprojection, edge-aware smoothness 1e-3, Adam 1e-4 over depth and pose).
+--precision bf16 (train only): the networks' forwards under torch.autocast("cpu", bfloat16),
+their outputs cast back to float32, losses and Adam in float32: what a PyTorch user would do
+for mixed precision, the peer of scat-train's train.precision=bf16.
 Inputs are random tensors already in memory: the twin pays no data loading, the C++ trainer
 does, so the ratio is conservative for scatdepth.
 
@@ -171,14 +174,17 @@ def smoothness(disp, img):
     return (dx * torch.exp(-ix)).mean() + (dy * torch.exp(-iy)).mean()
 
 
-def training_step(depth, pose, opt, frames, K, invK):
+def training_step(depth, pose, opt, frames, K, invK, bf16=False):
     """frames: {0, -1, 1} -> (B, 3, H, W). One Monodepth2 step (mono, 4 scales)."""
     B, _, H, W = frames[0].shape
-    disps = depth(frames[0])
+    with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+        disps = depth(frames[0])
+    disps = [d.float() for d in disps]
     Ts = {}
     for o in (-1, 1):
-        a, t = pose(frames[o], frames[0]) if o < 0 else pose(frames[0], frames[o])
-        Ts[o] = transform(a, t, invert=o < 0)
+        with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
+            a, t = pose(frames[o], frames[0]) if o < 0 else pose(frames[0], frames[o])
+        Ts[o] = transform(a.float(), t.float(), invert=o < 0)
     ys, xs = torch.meshgrid(torch.arange(H, dtype=torch.float32), torch.arange(W, dtype=torch.float32), indexing="ij")
     pix = torch.stack([xs.flatten(), ys.flatten(), torch.ones(H * W)], 0).unsqueeze(0).repeat(B, 1, 1)
     identity = torch.cat([reprojection(frames[o], frames[0]) for o in (-1, 1)], 1)
@@ -228,12 +234,13 @@ def main():
     ap.add_argument("--warmup", type=int, default=2, help="train: untimed steps first")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--precision", choices=["fp32", "bf16"], default="fp32", help="train: mixed precision (autocast)")
     a = ap.parse_args()
     torch.set_num_threads(a.threads)
     torch.manual_seed(a.seed)
     depth = DepthNet()
     result = {"job": a.job, "width": a.width, "height": a.height, "batch": a.batch, "threads": a.threads,
-              "torch": torch.__version__}
+              "torch": torch.__version__, "precision": a.precision}
     if a.job == "forward":
         depth.eval()
         x = torch.rand(a.batch, 3, a.height, a.width)
@@ -254,10 +261,10 @@ def main():
         frames = {o: torch.rand(a.batch, 3, a.height, a.width) for o in (0, -1, 1)}
         K, invK = intrinsics(a.batch, a.width, a.height)
         for _ in range(a.warmup):
-            training_step(depth, pose, opt, frames, K, invK)
+            training_step(depth, pose, opt, frames, K, invK, a.precision == "bf16")
         t0 = time.perf_counter()
         for _ in range(a.steps):
-            training_step(depth, pose, opt, frames, K, invK)
+            training_step(depth, pose, opt, frames, K, invK, a.precision == "bf16")
         result["images_per_s"] = a.batch * a.steps / (time.perf_counter() - t0)
         result["steps"] = a.steps
     print(json.dumps(result))

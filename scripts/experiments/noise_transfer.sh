@@ -18,6 +18,7 @@
 #   scripts/experiments/noise_transfer.sh
 #   SEEDS="1 2 3" scripts/experiments/noise_transfer.sh
 #   SEEDS="1 2 3 4" REFIT="start noise_s1 noise_s2" scripts/experiments/noise_transfer.sh
+#   SEEDS="1 2" ARMS="control noise noise_bf16" SOUPS= scripts/experiments/noise_transfer.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -39,7 +40,7 @@ STEPS=${STEPS:-400}
 LR=${LR:-5e-5}
 SEEDS=${SEEDS:-"1 2"}
 ARMS=${ARMS:-"control noise"}
-SOUPS=${SOUPS:-"noise"}  # arms whose seeds are also averaged into one model (scat-export --average)
+SOUPS=${SOUPS-"noise"}  # arms whose seeds are also averaged into one model (scat-export --average)
 REFIT=${REFIT:-}  # run names whose JSON predates the fitted scale: retrain and re-evaluate them
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
@@ -70,6 +71,9 @@ arm() {
   case "$1" in
     control) echo "--set augment.noise_prob=0.3 --set augment.noise_std_max=0.03" ;;
     noise) echo "--set augment.noise_prob=0.5 --set augment.noise_std_max=0.44" ;;
+    # The noise arm in mixed precision (train.precision=bf16): does bfloat16 training change
+    # what the recipe produces? Same seeds as the noise arm's fp32 runs.
+    noise_bf16) echo "--set augment.noise_prob=0.5 --set augment.noise_std_max=0.44 --set train.precision=bf16" ;;
     *) echo "unknown arm $1" >&2; exit 2 ;;
   esac
 }

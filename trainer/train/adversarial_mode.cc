@@ -93,7 +93,7 @@ class AdversarialMode : public TrainingMode {
       : c_(std::move(c)),
         parts_(ComponentsOf(c_.config)),
         loss_options_(LossOptionsOf(c_.config)),
-        format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
+        compute_(NetworkComputeOf(c_.config)),
         epsilon_(adv::EpsilonAt(c_.config.epsilon, c_.config.width, c_.config.height)),
         theta_(NetworkParameters(c_.depth, c_.pose)),
         adam_(theta_, torch::optim::AdamOptions(c_.config.learning_rate)),
@@ -121,7 +121,7 @@ class AdversarialMode : public TrainingMode {
       const auto t0 = std::chrono::steady_clock::now();
       const bool stereo_warmup = step_ < c_.config.stereo_warmup_steps;
       if (c_.config.stereo_warmup_steps > 0) stats.extra["stereo_warmup"] = stereo_warmup ? 1.0 : 0.0;
-      auto clean = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
+      auto clean = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, compute_,
                                          stereo_warmup);
       ASSIGN_OR_RETURN(const double loss_clean, MeanOverRanks(c_, clean.loss.total.item<double>()));
       const bool probing = c_.config.random_probe_every_steps > 0 && (step_ + 1) % c_.config.random_probe_every_steps == 0;
@@ -146,7 +146,7 @@ class AdversarialMode : public TrainingMode {
       int from_current = 0;
       double delta_rms = 0;
       torch::Tensor perturbed = Perturb(batch.frames_aug, &from_current, &delta_rms);
-      auto adversarial = SelfSupervisedForward(c_.depth, c_.pose, perturbed, batch, c_.frame_ids, loss_options_, format_,
+      auto adversarial = SelfSupervisedForward(c_.depth, c_.pose, perturbed, batch, c_.frame_ids, loss_options_, compute_,
                                                stereo_warmup);
       ASSIGN_OR_RETURN(const double loss_adv, MeanOverRanks(c_, adversarial.loss.total.item<double>()));
       if (probing && c_.config.probe_depth_error) {
@@ -348,7 +348,7 @@ class AdversarialMode : public TrainingMode {
     torch::Tensor gradient;  // ∂L/∂inputs at the clean inputs, for "gradient"
     if (std::find(probe_families_.begin(), probe_families_.end(), "gradient") != probe_families_.end()) {
       auto inputs = batch.frames_aug.detach().clone().requires_grad_(true);
-      auto out = SelfSupervisedForward(c_.depth, c_.pose, inputs, batch, c_.frame_ids, loss_options_, format_, stereo_warmup);
+      auto out = SelfSupervisedForward(c_.depth, c_.pose, inputs, batch, c_.frame_ids, loss_options_, compute_, stereo_warmup);
       gradient = torch::autograd::grad({out.loss.total}, {inputs})[0].detach();
       restore();
     }
@@ -363,7 +363,7 @@ class AdversarialMode : public TrainingMode {
         ASSIGN_OR_RETURN(const torch::Tensor delta, adv::ProbeNoise(family, x, g));
         x.copy_(adv::ProjectPerturbation(x, delta, epsilon_).images);
       }
-      auto out = SelfSupervisedForward(c_.depth, c_.pose, inputs, batch, c_.frame_ids, loss_options_, format_, stereo_warmup);
+      auto out = SelfSupervisedForward(c_.depth, c_.pose, inputs, batch, c_.frame_ids, loss_options_, compute_, stereo_warmup);
       losses.losses[family] = out.loss.total.item<double>();
       losses.photometric[family] = MeanMinReprojection(out.loss);
       if (c_.config.probe_depth_error) {
@@ -459,7 +459,7 @@ class AdversarialMode : public TrainingMode {
   ModeContext c_;
   Components parts_;
   loss::MonodepthLossOptions loss_options_;
-  torch::MemoryFormat format_;
+  NetworkCompute compute_;  // layout and precision of the networks
   double epsilon_;
   std::vector<torch::Tensor> theta_;
   torch::optim::Adam adam_;

@@ -16,7 +16,7 @@ class BaselineMode : public TrainingMode {
       : c_(std::move(c)),
         name_(c_.config.mode),
         loss_options_(LossOptionsOf(c_.config)),
-        format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
+        compute_(NetworkComputeOf(c_.config)),
         params_(NetworkParameters(c_.depth, c_.pose)),
         adam_(params_, torch::optim::AdamOptions(c_.config.learning_rate)) {
     if (c_.config.channels_last) {
@@ -35,7 +35,7 @@ class BaselineMode : public TrainingMode {
       if (c_.pose) c_.pose->train();
       auto t0 = std::chrono::steady_clock::now();
       const bool stereo_warmup = steps_ < c_.config.stereo_warmup_steps;
-      auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, format_,
+      auto out = SelfSupervisedForward(c_.depth, c_.pose, batch.frames_aug, batch, c_.frame_ids, loss_options_, compute_,
                                        stereo_warmup);
       stats.forward_s = SecondsSince(t0);
       // Over all ranks, so that every rank skips a non-finite step together.
@@ -70,7 +70,7 @@ class BaselineMode : public TrainingMode {
   ModeContext c_;
   std::string name_;  // baseline, or da (the same step on corrupted inputs)
   loss::MonodepthLossOptions loss_options_;
-  torch::MemoryFormat format_;
+  NetworkCompute compute_;  // layout and precision of the networks
   std::vector<torch::Tensor> params_;  // depth and pose networks
   torch::optim::Adam adam_;
   int64_t steps_ = 0;  // steps taken by this mode (train.freeze_depth_steps, train.stereo_warmup_steps)

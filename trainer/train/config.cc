@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "core/io/file.h"
+#include "core/model/precision.h"
 #include "core/util/utf8.h"
 #include "trainer/adversarial/perturbation.h"
 #include "trainer/adversarial/probe_noise.h"
@@ -66,6 +67,10 @@ std::vector<Table::Option> Options() {
       Bind("train.num_workers", &TrainConfig::num_workers, "data-loading threads"),
       Bind("train.prefetch_batches", &TrainConfig::prefetch_batches, "batches prepared ahead of the training step"),
       Bind("train.channels_last", &TrainConfig::channels_last, "keep weights and activations channels-last (NHWC)"),
+      Bind("train.precision", &TrainConfig::precision,
+           "arithmetic of the networks' forward and backward: fp32; bf16 (mixed precision: convolutions and matrix "
+           "products in bfloat16 under LibTorch's autocast, weights, losses, geometry and Adam in float32; refused "
+           "on a CPU without native bfloat16); auto (bf16 where the CPU has it, else fp32)"),
       Bind("train.freeze_depth_steps", &TrainConfig::freeze_depth_steps, "train only the pose network for the first N steps (fine-tuning a pretrained depth network; its weights and batch-norm statistics stay as they are); ada/scat run only the clean branch then, and their ramp starts after"),
       Bind("train.stereo_warmup_steps", &TrainConfig::stereo_warmup_steps,
            "with the stereo frame 's': for the first N steps the depth network learns from the stereo source alone "
@@ -161,6 +166,11 @@ Status ValidateConfig(const TrainConfig& c) {
   if (c.width < 64 || c.width % 32 != 0 || c.height < 64 || c.height % 32 != 0) {
     return bad("model.width and model.height must be multiples of 32, at least 64 (got " + std::to_string(c.width) + "x" +
                std::to_string(c.height) + ")");
+  }
+  if (auto p = ParsePrecision(c.precision); !p.ok()) {
+    // A CUDA device has its own bfloat16; the CPU check applies to CPU training only.
+    const bool cuda_bf16 = c.precision == "bf16" && c.device.rfind("cuda", 0) == 0;
+    if (!cuda_bf16) return Status(p.status().code(), "train.precision: " + p.status().message());
   }
   if (c.num_layers != 18 && c.num_layers != 34 && c.num_layers != 50) return bad("model.num_layers must be 18, 34 or 50");
   if (c.kappa_form != "constant" && c.kappa_form != "per_level") return bad("model.kappa_form must be constant or per_level");

@@ -61,6 +61,7 @@ struct TrainConfig {
   int num_workers = 2;
   int prefetch_batches = 4;
   bool channels_last = false;  // NHWC weights and activations (oneDNN's fast layout on CPU)
+  std::string precision = "fp32";  // fp32 | bf16 (mixed, networks only) | auto (bf16 where the CPU has it)
   int64_t freeze_depth_steps = 0;  // update only the pose network for this many steps (ada/scat: clean branch only)
   int64_t stereo_warmup_steps = 0;  // with frame 's': depth from the stereo source alone for N steps (self_supervised.h)
   bool freeze_batchnorm = false;  // the depth network's batch-norm layers in inference mode (statistics kept)

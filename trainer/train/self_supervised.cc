@@ -3,16 +3,39 @@
 #include <torch/torch.h>
 
 #include "core/geometry/pose.h"
+#include "core/model/mixed_precision.h"
 
 namespace scat::train {
 
+NetworkCompute NetworkComputeOf(const TrainConfig& config) {
+  NetworkCompute c;
+  c.format = config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
+  // Validated before (ValidateConfig); bf16 on a CUDA device is not subject to the CPU check.
+  auto parsed = ParsePrecision(config.precision);
+  c.precision = config.precision == "bf16" ? Precision::kBFloat16 : parsed.ok() ? *parsed : Precision::kFloat32;
+  c.device = torch::Device(config.device);
+  return c;
+}
+
+std::vector<torch::Tensor> DepthForward(DepthNet& depth, const torch::Tensor& input, const NetworkCompute& compute) {
+  std::vector<torch::Tensor> disparities;
+  {
+    MixedPrecisionScope scope(compute.precision, compute.device);
+    disparities = depth->forward(input.contiguous(compute.format));
+  }
+  if (compute.precision != Precision::kFloat32) {
+    for (auto& d : disparities) d = d.to(torch::kFloat);
+  }
+  return disparities;
+}
+
 SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
                                            const Batch& batch, const std::vector<int>& frame_ids,
-                                           const loss::MonodepthLossOptions& options, torch::MemoryFormat format,
+                                           const loss::MonodepthLossOptions& options, const NetworkCompute& compute,
                                            bool stereo_warmup) {
   SelfSupervisedOutput out;
-  auto target_in = inputs.select(1, 0).contiguous(format);
-  out.disparities = depth->forward(target_in);
+  auto target_in = inputs.select(1, 0).contiguous(compute.format);
+  out.disparities = DepthForward(depth, target_in, compute);
   loss::LossInputs in, temporal;  // temporal: the warm-up's pose-only term
   in.target = batch.frames.select(1, 0);
   in.target_pyramid = batch.target_pyramid;
@@ -28,8 +51,8 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
       in.transforms.push_back(batch.stereo_T);
       continue;
     }
-    auto source_in = inputs.select(1, static_cast<int64_t>(i)).contiguous(format);
-    out.transforms.push_back(PoseTransform(pose, target_in, source_in, frame_ids[i]));
+    auto source_in = inputs.select(1, static_cast<int64_t>(i)).contiguous(compute.format);
+    out.transforms.push_back(PoseTransform(pose, target_in, source_in, frame_ids[i], compute));
     auto& term = stereo_warmup ? temporal : in;
     term.sources.push_back(source);
     term.transforms.push_back(out.transforms.back());
@@ -45,10 +68,21 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
   return out;
 }
 
-torch::Tensor PoseTransform(PoseNet& pose, const torch::Tensor& target_in, const torch::Tensor& source_in, int frame_id) {
+torch::Tensor PoseTransform(PoseNet& pose, const torch::Tensor& target_in, const torch::Tensor& source_in, int frame_id,
+                            const NetworkCompute& compute) {
   const bool earlier = frame_id < 0;
-  auto p = earlier ? pose->forward(source_in, target_in) : pose->forward(target_in, source_in);
-  return TransformFromParameters(p.axisangle, p.translation, /*invert=*/earlier);
+  torch::Tensor axisangle, translation;
+  {
+    MixedPrecisionScope scope(compute.precision, compute.device);
+    auto p = earlier ? pose->forward(source_in, target_in) : pose->forward(target_in, source_in);
+    axisangle = p.axisangle;
+    translation = p.translation;
+  }
+  if (compute.precision != Precision::kFloat32) {
+    axisangle = axisangle.to(torch::kFloat);
+    translation = translation.to(torch::kFloat);
+  }
+  return TransformFromParameters(axisangle, translation, /*invert=*/earlier);
 }
 
 std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose) {

@@ -17,9 +17,27 @@
 
 #include "core/loss/monodepth_loss.h"
 #include "core/model/depth_net.h"
+#include "core/model/precision.h"
 #include "trainer/data/dataset.h"
+#include "trainer/train/config.h"
 
 namespace scat::train {
+
+// How the networks run in a training step: their inputs' memory layout (ChannelsLast for
+// NHWC networks, train.channels_last) and their arithmetic (train.precision: kBFloat16 runs
+// each network forward under a MixedPrecisionScope and casts its outputs back to float32, so
+// the losses, geometry and optimiser never see bfloat16).
+struct NetworkCompute {
+  torch::MemoryFormat format = torch::MemoryFormat::Contiguous;
+  Precision precision = Precision::kFloat32;
+  torch::Device device = torch::kCPU;
+};
+
+// From a validated configuration (train.channels_last, train.precision, train.device).
+NetworkCompute NetworkComputeOf(const TrainConfig& config);
+
+// The depth network's disparities (float32, one per scale) for `input` (B, 3, H, W).
+std::vector<torch::Tensor> DepthForward(DepthNet& depth, const torch::Tensor& input, const NetworkCompute& compute);
 
 struct SelfSupervisedOutput {
   loss::LossOutput loss;
@@ -27,8 +45,8 @@ struct SelfSupervisedOutput {
   std::vector<torch::Tensor> transforms;  // per source, (B, 4, 4)
 };
 
-// inputs: (B, F, 3, H, W) on the networks' device; frame_ids[0] == 0. The network inputs
-// are made `format`-contiguous (ChannelsLast for NHWC networks).
+// inputs: (B, F, 3, H, W) on the networks' device; frame_ids[0] == 0. The networks run as
+// `compute` says.
 //
 // stereo_warmup (train.stereo_warmup_steps; needs the stereo frame): the depth network learns
 // from the stereo source alone (the loss's per-pixel minimum over the stereo source and its
@@ -40,13 +58,14 @@ struct SelfSupervisedOutput {
 SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
                                            const Batch& batch, const std::vector<int>& frame_ids,
                                            const loss::MonodepthLossOptions& options,
-                                           torch::MemoryFormat format = torch::MemoryFormat::Contiguous,
-                                           bool stereo_warmup = false);
+                                           const NetworkCompute& compute = {}, bool stereo_warmup = false);
 
 // The pose network's target → source transform for a temporal source with frame id
 // `frame_id` (≠ 0): pose(source, target) inverted when frame_id < 0, else pose(target,
-// source) (Monodepth2's ordering). (B, 4, 4).
-torch::Tensor PoseTransform(PoseNet& pose, const torch::Tensor& target_in, const torch::Tensor& source_in, int frame_id);
+// source) (Monodepth2's ordering). (B, 4, 4), float32. The inputs are already in
+// `compute.format`.
+torch::Tensor PoseTransform(PoseNet& pose, const torch::Tensor& target_in, const torch::Tensor& source_in, int frame_id,
+                            const NetworkCompute& compute = {});
 
 // θ: the depth network's parameters, then the pose network's (none when `pose` is empty).
 std::vector<torch::Tensor> NetworkParameters(const DepthNet& depth, const PoseNet& pose);

@@ -37,7 +37,7 @@ class SupervisedMode : public TrainingMode {
  public:
   explicit SupervisedMode(ModeContext c)
       : c_(std::move(c)),
-        format_(c_.config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous),
+        compute_(NetworkComputeOf(c_.config)),
         pose_(c_.config.pose_weight > 0 || !c_.config.aux_root.empty() ? c_.pose : PoseNet(nullptr)),
         aux_options_(LossOptionsOf(c_.config)),
         params_(NetworkParameters(c_.depth, pose_)),
@@ -67,7 +67,7 @@ class SupervisedMode : public TrainingMode {
       if (!depth_frozen) total = total + DepthLoss(batch, &stats);
       if (c_.config.pose_weight > 0) total = total + c_.config.pose_weight * PoseLoss(batch, &stats);
       if (batch.aux && pose_) {
-        auto aux = SelfSupervisedForward(c_.depth, pose_, batch.aux->frames_aug, *batch.aux, c_.frame_ids, aux_options_, format_);
+        auto aux = SelfSupervisedForward(c_.depth, pose_, batch.aux->frames_aug, *batch.aux, c_.frame_ids, aux_options_, compute_);
         stats.extra["aux_loss"] = aux.loss.total.item<double>();
         if (!aux.loss.scales.empty()) stats.extra["aux_identity_fraction_0"] = aux.loss.scales[0].identity_fraction;
         total = total + c_.config.aux_weight * aux.loss.total;
@@ -99,7 +99,7 @@ class SupervisedMode : public TrainingMode {
  private:
   // Mean over decoder scales of the scale-invariant log loss at full resolution.
   torch::Tensor DepthLoss(const Batch& batch, StepStats* stats) {
-    const auto disparities = c_.depth->forward(batch.frames_aug.select(1, 0).contiguous(format_));
+    const auto disparities = DepthForward(c_.depth, batch.frames_aug.select(1, 0), compute_);
     const int64_t H = batch.depth_gt.size(2), W = batch.depth_gt.size(3);
     torch::Tensor total = torch::zeros({}, batch.depth_gt.options());
     const int scales = std::min<int>(c_.config.num_scales, static_cast<int>(disparities.size()));
@@ -118,14 +118,14 @@ class SupervisedMode : public TrainingMode {
 
   // Mean over the temporal sources of the exact-pose loss (the stereo source has no pose).
   torch::Tensor PoseLoss(const Batch& batch, StepStats* stats) {
-    auto target_in = batch.frames_aug.select(1, 0).contiguous(format_);
+    auto target_in = batch.frames_aug.select(1, 0).contiguous(compute_.format);
     torch::Tensor total = torch::zeros({}, batch.frames.options());
     double translation = 0, rotation = 0;
     int sources = 0;
     for (size_t i = 1; i < c_.frame_ids.size(); ++i) {
       if (c_.frame_ids[i] == kStereoFrameId) continue;
-      auto source_in = batch.frames_aug.select(1, static_cast<int64_t>(i)).contiguous(format_);
-      auto T = PoseTransform(pose_, target_in, source_in, c_.frame_ids[i]);
+      auto source_in = batch.frames_aug.select(1, static_cast<int64_t>(i)).contiguous(compute_.format);
+      auto T = PoseTransform(pose_, target_in, source_in, c_.frame_ids[i], compute_);
       auto terms = loss::PoseSupervisionLoss(T, batch.source_T.select(1, static_cast<int64_t>(i - 1)));
       total = total + terms.total;
       translation += terms.translation.item<double>();
@@ -139,7 +139,7 @@ class SupervisedMode : public TrainingMode {
   }
 
   ModeContext c_;
-  torch::MemoryFormat format_;
+  NetworkCompute compute_;  // layout and precision of the networks
   PoseNet pose_;  // the context's pose network with loss.pose_weight > 0 or data.aux_root, else empty
   loss::MonodepthLossOptions aux_options_;
   std::vector<torch::Tensor> params_;  // depth and (when trained) pose networks

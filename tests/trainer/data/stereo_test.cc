@@ -151,7 +151,7 @@ TEST_F(StereoFrameTest, ForwardUsesTheFixedTransformAndTheWarmUpKeepsTemporalGra
   EXPECT_TRUE(torch::equal(all.transforms[2], batch->stereo_T));
 
   auto warm = SelfSupervisedForward(depth, pose, batch->frames_aug, *batch, kStereoIds, lo,
-                                    torch::MemoryFormat::Contiguous, /*stereo_warmup=*/true);
+                                    NetworkCompute{}, /*stereo_warmup=*/true);
   ASSERT_EQ(warm.transforms.size(), 3u);
   warm.loss.total.backward();
   const auto depth_warm = grads(*depth), pose_warm = grads(*pose);
