@@ -157,16 +157,22 @@ bool FusedProjectionApplies(const torch::Tensor& P, const torch::Tensor& points)
 }
 }  // namespace
 
-torch::Tensor BackprojectDepth(const torch::Tensor& depth, const torch::Tensor& inv_K) {
-  const int64_t B = depth.size(0), H = depth.size(2), W = depth.size(3);
-  auto opts = depth.options();
+torch::Tensor CameraRays(const torch::Tensor& inv_K, int64_t B, int64_t H, int64_t W, const torch::TensorOptions& opts) {
   auto ys = torch::arange(H, opts).view({H, 1}).expand({H, W});
   auto xs = torch::arange(W, opts).view({1, W}).expand({H, W});
   auto pix = torch::stack({xs.reshape(-1), ys.reshape(-1), torch::ones({H * W}, opts)}, 0);  // (3, HW)
   auto Kinv = Batched(inv_K.to(opts), B).slice(1, 0, 3).slice(2, 0, 3);
-  auto cam = torch::matmul(Kinv, pix.unsqueeze(0).expand({B, 3, H * W}));
-  cam = depth.reshape({B, 1, H * W}) * cam;
-  return torch::cat({cam, torch::ones({B, 1, H * W}, opts)}, 1);
+  return torch::matmul(Kinv, pix.unsqueeze(0).expand({B, 3, H * W}));
+}
+
+torch::Tensor BackprojectRays(const torch::Tensor& depth, const torch::Tensor& rays) {
+  const int64_t B = depth.size(0), HW = depth.size(2) * depth.size(3);
+  auto cam = depth.reshape({B, 1, HW}) * rays;
+  return torch::cat({cam, torch::ones({B, 1, HW}, depth.options())}, 1);
+}
+
+torch::Tensor BackprojectDepth(const torch::Tensor& depth, const torch::Tensor& inv_K) {
+  return BackprojectRays(depth, CameraRays(inv_K, depth.size(0), depth.size(2), depth.size(3), depth.options()));
 }
 
 torch::Tensor Project3D(const torch::Tensor& points, const torch::Tensor& K, const torch::Tensor& T,

@@ -14,6 +14,14 @@ namespace scat {
 // last row ones.
 torch::Tensor BackprojectDepth(const torch::Tensor& depth, const torch::Tensor& inv_K);
 
+// The two halves of BackprojectDepth, for callers that back-project several depth maps of one
+// size and camera (the loss's four scales, and the clean and adversarial branches):
+// CameraRays = inv_K[:3, :3] · (x, y, 1) per pixel, (B, 3, H·W); BackprojectRays(depth, rays)
+// gives exactly BackprojectDepth(depth, inv_K) (the same operations on the same values).
+torch::Tensor CameraRays(const torch::Tensor& inv_K, int64_t batch, int64_t height, int64_t width,
+                         const torch::TensorOptions& options);
+torch::Tensor BackprojectRays(const torch::Tensor& depth, const torch::Tensor& rays);
+
 // points: (B, 4, H·W); K: (B, 4, 4) or (4, 4); T: (B, 4, 4). Returns the normalised sampling
 // grid (B, H, W, 2) in [−1, 1] (x then y), with pix = xy / (z + 1e-7).
 torch::Tensor Project3D(const torch::Tensor& points, const torch::Tensor& K, const torch::Tensor& T,

@@ -21,13 +21,22 @@ LossOutput MonodepthLoss(const LossInputs& in, const MonodepthLossOptions& optio
   const int64_t height = in.target.size(2), width = in.target.size(3);
   const int64_t num_sources = static_cast<int64_t>(in.sources.size());
   LossOutput out;
-  const PhotometricTarget target(in.target);
-  torch::Tensor identity;
-  if (options.automask) {
-    identity = IdentityErrors(target, in.sources);
-    if (options.keep_maps) out.identity = identity;
-    if (options.identity_noise > 0) identity = identity + torch::randn_like(identity) * options.identity_noise;
+  std::shared_ptr<const LossShared> shared = in.shared;
+  if (!shared) {
+    auto made = std::make_shared<LossShared>(in.target);
+    if (options.automask) {
+      made->identity_errors = IdentityErrors(made->target, in.sources);
+      made->identity = made->identity_errors;
+      if (options.identity_noise > 0) made->identity = made->identity + torch::randn_like(made->identity) * options.identity_noise;
+    }
+    made->rays = CameraRays(in.inv_K, in.target.size(0), height, width, in.target.options());
+    shared = made;
   }
+  TORCH_CHECK(!options.automask || shared->identity.defined(), "LossInputs::shared holds no identity errors");
+  const PhotometricTarget& target = shared->target;
+  const torch::Tensor& identity = shared->identity;
+  if (options.keep_maps) out.identity = shared->identity_errors;
+  out.shared = shared;
   torch::Tensor total = torch::zeros({}, in.target.options());
   for (int s = 0; s < options.num_scales; ++s) {
     auto disp = F::interpolate(in.disparities[s], F::InterpolateFuncOptions()
@@ -35,7 +44,7 @@ LossOutput MonodepthLoss(const LossInputs& in, const MonodepthLossOptions& optio
                                                       .mode(torch::kBilinear)
                                                       .align_corners(false));
     auto depth = DispToDepth(disp, options.min_depth, options.max_depth).depth;
-    auto points = BackprojectDepth(depth, in.inv_K);
+    auto points = BackprojectRays(depth, shared->rays);
     std::vector<torch::Tensor> errors;
     for (int64_t i = 0; i < num_sources; ++i) {
       auto grid = Project3D(points, in.K, in.transforms[i], static_cast<int>(height), static_cast<int>(width));

@@ -15,6 +15,7 @@
 
 #include <torch/types.h>
 
+#include <memory>
 #include <vector>
 
 #include "core/loss/photometric.h"
@@ -38,6 +39,19 @@ struct MonodepthLossOptions {
   bool keep_maps = false;
 };
 
+// What MonodepthLoss derives from the target and sources alone (not from the predictions):
+// the target's SSIM statistics, the identity errors with their tie-break noise, and the camera
+// rays inv_K·pixel. Two losses over the same clean frames (SCAT's clean and adversarial
+// branches, REFERENCE §1) compute it once: the first loss returns it (LossOutput::shared),
+// the second takes it (LossInputs::shared) and then draws no identity noise of its own.
+struct LossShared {
+  explicit LossShared(const torch::Tensor& target) : target(target) {}
+  PhotometricTarget target;
+  torch::Tensor identity_errors;  // (B, S, H, W); undefined without auto-masking
+  torch::Tensor identity;         // the same with the tie-break noise (what the minimum sees)
+  torch::Tensor rays;      // (B, 3, H·W)
+};
+
 struct LossInputs {
   // I_t (B, 3, H, W) in [0, 1]: what every warped source is compared with.
   torch::Tensor target;
@@ -50,6 +64,8 @@ struct LossInputs {
   torch::Tensor K, inv_K;
   // Sigmoid disparities per scale (B, 1, H/2^s, W/2^s).
   std::vector<torch::Tensor> disparities;
+  // From an earlier loss over the same target, sources and intrinsics (null: computed here).
+  std::shared_ptr<const LossShared> shared;
 };
 
 struct ScaleLoss {
@@ -66,6 +82,8 @@ struct LossOutput {
   // (B, S, H, W), channels in source order.
   std::vector<torch::Tensor> warped;
   torch::Tensor reprojection, identity;
+  // What this loss derived from its frames alone, for a second loss over the same frames.
+  std::shared_ptr<const LossShared> shared;
 };
 
 // Shapes must agree (sources.size() == transforms.size() ≥ 1, num_scales disparities and

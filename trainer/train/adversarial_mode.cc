@@ -12,7 +12,9 @@
 //      evenly); every frame of the sample gets its own z ~ N(0, 1), δ = g(z [, x]) and
 //      Ĩ = ProjectPerturbation(x, δ, ε) (‖Ĩ − x‖₂ = ε per frame).
 //   3. adversarial branch: SelfSupervisedForward(Ĩ), warping the clean sources onto the
-//      clean target → L_adv; backward → g_adv (θ) and ∇φ L_adv (current generator).
+//      clean target → L_adv; backward → g_adv (θ) and ∇φ L_adv (current generator). What the
+//      loss derives from the clean frames alone (target statistics, identity errors with
+//      their tie-break noise, camera rays) is the clean branch's (LossShared).
 //   4. c = cos(g_clean, g_adv), every step (two backward passes, not three), into the
 //      histogram; with projection on and c < 0, g_adv ← PCGrad(g_adv, g_clean).
 //   5. θ ← Adam(g_clean + w·g_adv), w = scat.adversarial_weight · min(1, step / ramp_steps)
@@ -135,6 +137,8 @@ class AdversarialMode : public TrainingMode {
       if (probing && c_.config.probe_depth_error) {  // the clean branch's own depth, before the update
         ASSIGN_OR_RETURN(stats.extra["probe_clean_abs_rel"], adv::BatchAbsRel(clean.disparities[0], batch.depth_gt));
       }
+      // The clean frames' target statistics, identity errors and rays serve the adversarial branch too.
+      std::shared_ptr<const loss::LossShared> clean_frames = clean.loss.shared;
       clean = {};
       adv::GradientList g_clean = Gradients(theta_);
       if (c_.collective) RETURN_IF_ERROR(c_.collective->Average(g_clean));
@@ -147,7 +151,7 @@ class AdversarialMode : public TrainingMode {
       double delta_rms = 0;
       torch::Tensor perturbed = Perturb(batch.frames_aug, &from_current, &delta_rms);
       auto adversarial = SelfSupervisedForward(c_.depth, c_.pose, perturbed, batch, c_.frame_ids, loss_options_, compute_,
-                                               stereo_warmup);
+                                               stereo_warmup, std::move(clean_frames));
       ASSIGN_OR_RETURN(const double loss_adv, MeanOverRanks(c_, adversarial.loss.total.item<double>()));
       if (probing && c_.config.probe_depth_error) {
         ASSIGN_OR_RETURN(stats.extra["probe_generator_abs_rel"], adv::BatchAbsRel(adversarial.disparities[0], batch.depth_gt));

@@ -32,7 +32,7 @@ std::vector<torch::Tensor> DepthForward(DepthNet& depth, const torch::Tensor& in
 SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
                                            const Batch& batch, const std::vector<int>& frame_ids,
                                            const loss::MonodepthLossOptions& options, const NetworkCompute& compute,
-                                           bool stereo_warmup) {
+                                           bool stereo_warmup, std::shared_ptr<const loss::LossShared> shared) {
   SelfSupervisedOutput out;
   auto target_in = inputs.select(1, 0).contiguous(compute.format);
   out.disparities = DepthForward(depth, target_in, compute);
@@ -58,6 +58,7 @@ SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const
     term.transforms.push_back(out.transforms.back());
   }
   in.disparities = out.disparities;
+  in.shared = std::move(shared);
   out.loss = loss::MonodepthLoss(in, options);
   if (stereo_warmup && !temporal.sources.empty()) {
     for (const auto& d : out.disparities) temporal.disparities.push_back(d.detach());

@@ -55,10 +55,15 @@ struct SelfSupervisedOutput {
 // learns motion in it; from scratch, the joint minimum otherwise settles on the scale of the
 // pose network's first, near-zero translations and leaves the stereo source unused.
 // loss.total is the sum of the two; loss.scales describe the stereo term.
+//
+// shared: loss.shared of an earlier call on the same batch with the same frame ids and
+// stereo_warmup (SCAT's clean branch, for its adversarial branch): the target statistics,
+// identity errors and camera rays are then not computed again (monodepth_loss.h).
 SelfSupervisedOutput SelfSupervisedForward(DepthNet& depth, PoseNet& pose, const torch::Tensor& inputs,
                                            const Batch& batch, const std::vector<int>& frame_ids,
                                            const loss::MonodepthLossOptions& options,
-                                           const NetworkCompute& compute = {}, bool stereo_warmup = false);
+                                           const NetworkCompute& compute = {}, bool stereo_warmup = false,
+                                           std::shared_ptr<const loss::LossShared> shared = nullptr);
 
 // The pose network's target → source transform for a temporal source with frame id
 // `frame_id` (≠ 0): pose(source, target) inverted when frame_id < 0, else pose(target,

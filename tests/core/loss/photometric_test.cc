@@ -152,5 +152,54 @@ TEST(MonodepthLossTest, AutomaskPicksIdentityOnAStaticPair) {
   EXPECT_GT(MonodepthLoss(in, opt).total.item<double>(), 0.01);
 }
 
+// LossShared: a second loss over the same frames that takes the first one's shared part
+// (target statistics, identity errors with their noise, rays) gives exactly what computing
+// them again gives, and with noise on it reuses the first loss's draw instead of its own.
+TEST(MonodepthLossTest, SharedFramePartGivesTheSameLossAndReusesTheNoise) {
+  const int h = 32, w = 64;
+  torch::manual_seed(5);
+  auto target = Noise(h, w, 4);
+  auto K = IntrinsicsMatrix({}, w, h).unsqueeze(0);
+  LossInputs in;
+  in.target = target;
+  in.sources = {Noise(h, w, 6), Noise(h, w, 7)};
+  auto aa = torch::tensor({0.0f, 0.02f, 0.0f}).view({1, 1, 3});
+  auto t = torch::tensor({0.0f, 0.0f, 0.3f}).view({1, 1, 3});
+  in.transforms = {TransformFromParameters(aa, t, true), TransformFromParameters(aa, t, false)};
+  in.K = K;
+  in.inv_K = torch::inverse(K);
+  for (int s = 0; s < 4; ++s) {
+    in.disparities.push_back(torch::rand({1, 1, h >> s, w >> s}));
+    in.target_pyramid.push_back(torch::nn::functional::interpolate(
+        target, torch::nn::functional::InterpolateFuncOptions()
+                    .size(std::vector<int64_t>{h >> s, w >> s})
+                    .mode(torch::kArea)));
+  }
+  MonodepthLossOptions opt;
+  opt.identity_noise = 0;
+  opt.keep_maps = true;
+  const auto first = MonodepthLoss(in, opt);
+  ASSERT_TRUE(first.shared);
+  ASSERT_TRUE(first.shared->rays.defined());
+  LossInputs again = in;  // another branch: other disparities, the same frames
+  for (auto& d : again.disparities) d = torch::rand_like(d);
+  const auto fresh = MonodepthLoss(again, opt);
+  again.shared = first.shared;
+  const auto reused = MonodepthLoss(again, opt);
+  EXPECT_TRUE(torch::equal(reused.total, fresh.total));
+  EXPECT_NE(reused.total.item<double>(), first.total.item<double>());
+  EXPECT_TRUE(torch::equal(reused.identity, fresh.identity));
+  EXPECT_EQ(reused.shared, first.shared);
+  // With tie-break noise: the reusing loss draws none; the same disparities then give the
+  // first loss's value exactly.
+  opt.identity_noise = 1e-3;
+  const auto noisy = MonodepthLoss(in, opt);
+  LossInputs same = in;
+  same.shared = noisy.shared;
+  torch::manual_seed(99);  // a different generator state changes nothing
+  EXPECT_TRUE(torch::equal(MonodepthLoss(same, opt).total, noisy.total));
+  EXPECT_FALSE(torch::equal(MonodepthLoss(in, opt).total, noisy.total));  // a fresh draw differs
+}
+
 }  // namespace
 }  // namespace scat::loss
