@@ -6,13 +6,16 @@ namespace scat::adversarial {
 
 torch::Tensor ApplyGenerator(const std::vector<torch::Tensor>& params, bool image_conditioned, const torch::Tensor& z,
                              const torch::Tensor& x) {
-  torch::Tensor h = image_conditioned ? torch::cat({z, x}, 1) : z;
+  // The 1x1 convolutions run channels-last: there each is one matrix product over the pixels
+  // (oneDNN), forward and backward about 10x faster than in NCHW on full-resolution planes
+  // of 3-20 channels (measured: 34 against 329 ms for the four layers on 12 frames at 320x96).
+  torch::Tensor h = (image_conditioned ? torch::cat({z, x}, 1) : z).contiguous(torch::MemoryFormat::ChannelsLast);
   const size_t layers = params.size() / 2;
   for (size_t i = 0; i < layers; ++i) {
     h = torch::conv2d(h, params[2 * i], params[2 * i + 1]);
     if (i + 1 < layers) h = torch::relu(h);
   }
-  return z + h;
+  return z + h.contiguous();
 }
 
 NoiseGeneratorImpl::NoiseGeneratorImpl(NoiseGeneratorOptions options) : options_(options) {

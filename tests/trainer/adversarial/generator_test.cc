@@ -28,6 +28,41 @@ TEST(NoiseGeneratorTest, StartsNearTheIdentityOnZ) {
   EXPECT_EQ(count, (3 * 20 + 20) + 2 * (20 * 20 + 20) + (20 * 3 + 3));
 }
 
+// ApplyGenerator runs the 1x1 convolutions channels-last: the same δ (NCHW-contiguous) and the
+// same gradients (to rounding) as torch::conv2d on NCHW tensors with those weights.
+TEST(NoiseGeneratorTest, ChannelsLastGivesTheNchwResult) {
+  torch::manual_seed(2);
+  NoiseGeneratorOptions o;
+  o.init_std = 0.3;  // far from the identity, so every layer matters
+  for (bool conditioned : {false, true}) {
+    o.image_conditioned = conditioned;
+    NoiseGenerator g(o);
+    const auto z = torch::randn({3, 3, 12, 20}).requires_grad_(true);
+    const auto x = torch::rand({3, 3, 12, 20});
+    const auto params = g->parameters();
+    const auto fast = ApplyGenerator(params, conditioned, z, x);
+    torch::Tensor h = conditioned ? torch::cat({z, x}, 1) : z;
+    for (size_t i = 0; i < 4; ++i) {
+      h = torch::conv2d(h, params[2 * i], params[2 * i + 1]);
+      if (i < 3) h = torch::relu(h);
+    }
+    const auto reference = z + h;
+    ASSERT_EQ(fast.sizes(), reference.sizes());
+    EXPECT_TRUE(fast.is_contiguous());
+    EXPECT_LT((fast - reference).abs().max().item<double>(), 1e-5);
+    EXPECT_GT((reference - z).abs().max().item<double>(), 0.1);
+    const auto w = torch::randn_like(reference);
+    auto inputs = params;
+    inputs.push_back(z);
+    const auto g_fast = torch::autograd::grad({(fast * w).sum()}, inputs);
+    const auto g_ref = torch::autograd::grad({(reference * w).sum()}, inputs);
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      const double scale = g_ref[i].abs().max().item<double>();
+      EXPECT_LT((g_fast[i] - g_ref[i]).abs().max().item<double>(), 1e-4 * scale + 1e-6) << "input " << i;
+    }
+  }
+}
+
 TEST(NoiseGeneratorTest, ImageConditionedSeesTheImage) {
   NoiseGeneratorOptions o;
   o.image_conditioned = true;

@@ -45,6 +45,31 @@ TEST(ProjectionTest, LargeEpsilonClipsManyPixelsAndStillHitsTheNorm) {
   EXPECT_GT(saturated, 0.01) << "expected clipping at this epsilon";
 }
 
+// The growing passes and the sort find the same η (the one where f(η) = Σ min(η²δᵢ², cᵢ) = ε²
+// in double precision), at small and large ε, on images with saturated regions (sky at 1,
+// shadows at 0, where an element saturates at once).
+TEST(ProjectionTest, GrowingPassesAndSortFindTheSameExactEta) {
+  torch::manual_seed(6);
+  auto x = torch::rand({4, 3, 48, 160});
+  x.slice(2, 0, 10).fill_(1.0);   // a saturated sky
+  x.slice(2, 40, 48).fill_(0.0);  // black shadows
+  const auto d = torch::randn({4, 3, 48, 160});
+  for (double eps : {0.3, EpsilonAt(135, 160, 48), 60.0}) {
+    const auto fast = ProjectPerturbation(x, d, eps);
+    const auto sorted = ProjectPerturbation(x, d, eps, /*max_passes=*/0);
+    ASSERT_TRUE(fast.reachable.all().item<bool>()) << eps;
+    ASSERT_TRUE(torch::equal(fast.reachable, sorted.reachable));
+    const auto xd = x.reshape({4, -1}).to(torch::kDouble), dd = d.reshape({4, -1}).to(torch::kDouble);
+    const auto room = torch::where(dd > 0, 1.0 - xd, torch::where(dd < 0, xd, torch::zeros_like(xd)));
+    for (int i = 0; i < 4; ++i) {
+      const double a = fast.eta[i].item<double>(), b = sorted.eta[i].item<double>();
+      EXPECT_NEAR(a / b, 1.0, 1e-12) << "eps " << eps << " sample " << i;
+      const double f = torch::minimum(a * a * dd[i].square(), room[i].square()).sum().item<double>();
+      EXPECT_NEAR(f / (eps * eps), 1.0, 1e-12) << "eps " << eps << " sample " << i;
+    }
+  }
+}
+
 TEST(ProjectionTest, SaturatesWhenEpsilonIsOutOfReach) {
   // x0 = 0.5 everywhere: the farthest any element can move is 0.5, so the largest norm is
   // 0.5·sqrt(n) = 0.5·sqrt(48) ≈ 3.46.
