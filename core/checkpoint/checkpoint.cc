@@ -148,9 +148,9 @@ StatusOr<Checkpoint> DecodeCheckpoint(const std::string& bytes) {
   return ckpt;
 }
 
-Status WriteCheckpoint(const std::string& path, const Checkpoint& ckpt) {
+Status WriteCheckpoint(const std::string& path, const Checkpoint& ckpt, Env* env) {
   ASSIGN_OR_RETURN(std::string bytes, EncodeCheckpoint(ckpt));
-  return WriteFileAtomic(path, bytes);
+  return WriteFileAtomic(path, bytes, env);
 }
 
 StatusOr<Checkpoint> ReadCheckpoint(const std::string& path) {

@@ -22,6 +22,7 @@
 
 #include "core/checkpoint/metadata.h"
 #include "core/checkpoint/named_tensors.h"
+#include "core/io/env.h"
 #include "core/util/status.h"
 
 namespace scat {
@@ -38,7 +39,8 @@ struct Checkpoint {
 StatusOr<std::string> EncodeCheckpoint(const Checkpoint& ckpt);
 StatusOr<Checkpoint> DecodeCheckpoint(const std::string& bytes);
 
-Status WriteCheckpoint(const std::string& path, const Checkpoint& ckpt);
+// Atomic (WriteFileAtomic): on any failure the file at `path` stays as it was.
+Status WriteCheckpoint(const std::string& path, const Checkpoint& ckpt, Env* env = Env::Default());
 StatusOr<Checkpoint> ReadCheckpoint(const std::string& path);
 
 // Metadata alone (still verifies the checksum).

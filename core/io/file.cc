@@ -1,83 +1,43 @@
 #include "core/io/file.h"
 
-#include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace scat {
 namespace fs = std::filesystem;
 
-namespace {
-Status ErrnoStatus(const std::string& what, const std::string& path, int err) {
-  std::string m = what + " " + path + ": " + std::strerror(err);
-  if (err == ENOENT) return NotFoundError(m);
-  if (err == EACCES || err == EPERM || err == EROFS) return PermissionDeniedError(m);
-  if (err == ENOSPC) return ResourceExhaustedError(m);
-  return InternalError(m);
-}
-}  // namespace
+StatusOr<std::string> ReadFile(const std::string& path, Env* env) { return env->ReadFile(path); }
 
-StatusOr<std::string> ReadFile(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return InvalidArgumentError("is a directory, not a file: " + path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return ErrnoStatus("cannot open", path, errno);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return InternalError("read failed: " + path);
-  return ss.str();
-}
+Status MakeDirs(const std::string& path, Env* env) { return env->MakeDirs(path); }
 
-Status MakeDirs(const std::string& path) {
-  if (path.empty()) return Status::Ok();
-  std::error_code ec;
-  fs::create_directories(path, ec);
-  if (ec) return InternalError("cannot create directory " + path + ": " + ec.message());
-  return Status::Ok();
-}
-
-Status WriteFileAtomic(const std::string& path, std::string_view bytes) {
+Status WriteFileAtomic(const std::string& path, std::string_view bytes, Env* env) {
   static std::atomic<unsigned> counter{0};
-  fs::path final_path(path);
-  fs::path dir = final_path.parent_path();
-  if (!dir.empty()) RETURN_IF_ERROR(MakeDirs(dir.string()));
-  std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return ErrnoStatus("cannot create", tmp, errno);
-  size_t done = 0;
-  while (done < bytes.size()) {
-    ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return ErrnoStatus("write failed for", tmp, err);
-    }
-    done += static_cast<size_t>(n);
+  const fs::path final_path(path);
+  const std::string dir = final_path.parent_path().string();
+  if (!dir.empty()) RETURN_IF_ERROR(env->MakeDirs(dir));
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  ASSIGN_OR_RETURN(auto file, env->NewWritableFile(tmp));
+  auto fail = [&](Status s) {
+    (void)file->Close();        // best effort: the error that matters is s
+    (void)env->RemoveFile(tmp);
+    return s;
+  };
+  constexpr size_t kChunk = size_t{1} << 20;
+  for (size_t done = 0; done < bytes.size(); done += kChunk) {
+    Status s = file->Append(bytes.substr(done, std::min(kChunk, bytes.size() - done)));
+    if (!s.ok()) return fail(std::move(s));
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    int err = errno;
-    ::unlink(tmp.c_str());
-    return ErrnoStatus("fsync/close failed for", tmp, err);
+  if (Status s = file->Sync(); !s.ok()) return fail(std::move(s));
+  if (Status s = file->Close(); !s.ok()) return fail(std::move(s));
+  if (Status s = env->RenameFile(tmp, path); !s.ok()) {
+    (void)env->RemoveFile(tmp);
+    return s;
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    int err = errno;
-    ::unlink(tmp.c_str());
-    return ErrnoStatus("rename failed onto", path, err);
-  }
-  // Make the rename itself durable.
-  int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  // Make the rename itself durable; best effort: the new file is in place either way.
+  (void)env->SyncDir(dir.empty() ? "." : dir);
   return Status::Ok();
 }
 

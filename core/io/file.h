@@ -2,7 +2,9 @@
 //
 // WriteFileAtomic writes to a temporary file in the destination's directory, fsyncs it and
 // renames it over the final name, so a reader sees either the old file or the new one and a
-// crash never leaves a half-written file under the final name.
+// crash never leaves a half-written file under the final name. A failure at any point (create,
+// any write, fsync, close, rename) removes the temporary file and leaves the final name as it
+// was. Every call goes through an Env (env.h: the real file system unless a test passes one).
 //
 // Thread-safety: free functions; concurrent writes to one path leave one of the writers' bytes.
 #pragma once
@@ -10,17 +12,19 @@
 #include <string>
 #include <string_view>
 
+#include "core/io/env.h"
 #include "core/util/status.h"
 
 namespace scat {
 
 // NOT_FOUND when missing, PERMISSION_DENIED / INTERNAL on other failures.
-StatusOr<std::string> ReadFile(const std::string& path);
+StatusOr<std::string> ReadFile(const std::string& path, Env* env = Env::Default());
 
 // Creates missing parent directories. The temp file is removed on failure.
-Status WriteFileAtomic(const std::string& path, std::string_view bytes);
+// The bytes go out in chunks of 1 MiB; a full disk is RESOURCE_EXHAUSTED.
+Status WriteFileAtomic(const std::string& path, std::string_view bytes, Env* env = Env::Default());
 
 // Creates a directory and its parents (OK when it exists).
-Status MakeDirs(const std::string& path);
+Status MakeDirs(const std::string& path, Env* env = Env::Default());
 
 }  // namespace scat

@@ -1,20 +1,18 @@
 #include "server/engine/model_watcher.h"
 
-#include <sys/stat.h>
-
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 
 namespace scat::serve {
 
-FileSignature SignatureOf(const std::string& path) {
+FileSignature SignatureOf(const std::string& path, Env* env) {
   FileSignature sig;
-  struct stat st;
-  if (::stat(path.c_str(), &st) != 0) return sig;
-  sig.mtime_ns = static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-  sig.size = static_cast<int64_t>(st.st_size);
-  sig.inode = static_cast<uint64_t>(st.st_ino);
+  auto st = env->Stat(path);
+  if (!st.ok()) return sig;
+  sig.mtime_ns = st->mtime_ns;
+  sig.size = st->size;
+  sig.inode = st->inode;
   return sig;
 }
 

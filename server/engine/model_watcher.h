@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "core/io/env.h"
 #include "server/engine/model_manager.h"
 
 namespace scat::serve {
@@ -31,7 +32,7 @@ struct FileSignature {
 };
 
 // The file's signature; mtime_ns = -1 when it cannot be read (missing).
-FileSignature SignatureOf(const std::string& path);
+FileSignature SignatureOf(const std::string& path, Env* env = Env::Default());
 
 class ModelWatcher {
  public:

@@ -412,6 +412,20 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
         return FailedPreconditionError(config_.output_dir +
                                        " already holds a run (last.ckpt): resume it with --resume or choose another output.dir");
       }
+      // Temporary files of a writer that was killed mid-write (WriteFileAtomic names them
+      // <file>.tmp.<pid>.<n>): this run owns the folder now, and each can be as large as a checkpoint.
+      for (const auto& e : fs::directory_iterator(config_.output_dir, ec)) {
+        const std::string name = e.path().filename().string();
+        if (e.is_regular_file() && name.find(".tmp.") != std::string::npos) {
+          std::error_code rm;
+          fs::remove(e.path(), rm);
+          if (rm) {
+            spdlog::warn("cannot remove {} (left by an interrupted write): {}", e.path().string(), rm.message());
+          } else {
+            spdlog::warn("removed {} (left by an interrupted write)", e.path().string());
+          }
+        }
+      }
       RETURN_IF_ERROR(WriteFileAtomic(Path("config.yaml"), ConfigToYaml(config_)));
       ASSIGN_OR_RETURN(auto opened, JsonlLog::Open(Path("log.jsonl"), std::max<int64_t>(resumed_from_step_, 0)));
       log.emplace(std::move(opened));

@@ -1,0 +1,60 @@
+// Env: the operating-system calls that file writing and file watching go through (LevelDB's
+// idea), so that a test can make them fail. Env::Default() is the real file system; tests
+// wrap it (tests/core/io/fault_env.h) to fail the Nth write, write short, fail fsync, fill
+// the disk or fail the rename, and check that nothing already written is damaged.
+//
+// Who uses it: WriteFileAtomic (core/io/file.h) and through it every checkpoint, config and
+// result the project writes; ReadFile; the server's model watcher (Stat).
+//
+// Not covered yet: the clock (the watcher's poll and the batcher's deadlines still use
+// std::chrono and condition variables directly).
+//
+// Thread-safety: Env::Default() is safe from any thread; a WritableFile belongs to one.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "core/util/status.h"
+
+namespace scat {
+
+// A file being written, created empty. Errors carry the path; ENOSPC is RESOURCE_EXHAUSTED.
+class WritableFile {
+ public:
+  virtual ~WritableFile() = default;
+  virtual Status Append(std::string_view bytes) = 0;  // all of `bytes`, or an error
+  virtual Status Sync() = 0;                          // the bytes are on the device
+  virtual Status Close() = 0;                         // idempotent; the destructor closes
+};
+
+struct FileStat {
+  int64_t size = 0;
+  int64_t mtime_ns = 0;
+  uint64_t inode = 0;
+};
+
+class Env {
+ public:
+  virtual ~Env() = default;
+  // The process's real file system (never deleted).
+  static Env* Default();
+
+  virtual StatusOr<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path) = 0;
+  virtual StatusOr<std::string> ReadFile(const std::string& path) = 0;
+  virtual Status RenameFile(const std::string& from, const std::string& to) = 0;
+  virtual Status RemoveFile(const std::string& path) = 0;
+  // fsync of a directory (makes a rename in it durable).
+  virtual Status SyncDir(const std::string& dir) = 0;
+  // NOT_FOUND when missing.
+  virtual StatusOr<FileStat> Stat(const std::string& path) = 0;
+  virtual Status MakeDirs(const std::string& path) = 0;
+};
+
+// Status for an errno of an operation on a path: ENOENT → NOT_FOUND, EACCES/EPERM/EROFS →
+// PERMISSION_DENIED, ENOSPC/EDQUOT/EFBIG → RESOURCE_EXHAUSTED, others INTERNAL.
+Status ErrnoStatus(const std::string& what, const std::string& path, int err);
+
+}  // namespace scat
