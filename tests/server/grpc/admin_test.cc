@@ -121,9 +121,14 @@ TEST_F(ReloadTest, BadCheckpointIsRefusedAndTheOldModelKeepsServing) {
   s = Reload("../other/x.ckpt", &resp);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::PERMISSION_DENIED);
   EXPECT_NE(s.error_message().find("is outside the model directory"), std::string::npos) << s.error_message();
+  // A symbolic link inside the model directory that points out of it is refused the same way.
+  std::filesystem::create_symlink(tmp_ / "other/x.ckpt", tmp_ / "models/link.ckpt");
+  s = Reload("link.ckpt", &resp);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::PERMISSION_DENIED) << s.error_message();
+  EXPECT_NE(s.error_message().find("is outside the model directory"), std::string::npos) << s.error_message();
   EXPECT_EQ(Version(), before);
   const std::string text = server_->metrics().Text();
-  EXPECT_EQ(MetricValue(text, "scat_model_reloads_total{result=\"refused\"}"), 3);
+  EXPECT_EQ(MetricValue(text, "scat_model_reloads_total{result=\"refused\"}"), 4);
   EXPECT_EQ(MetricValue(text, "scat_model_reloads_total{result=\"ok\"}"), 0);
 }
 
