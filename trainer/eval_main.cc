@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("scat-eval"));
   CLI::App app{"scat-eval: Eigen-protocol depth evaluation and KITTI-C robustness metrics"};
   std::string model, baseline, data, split, gt_name, report, json_path, device = "cpu", precision = "fp32";
+  bool flip_average = false;
   std::string corruptions, severities = "1-5", kittic, ce_reference, chart, frost_dir;
   int batch = 8, max_images = 0, threads = 0;
   uint32_t seed = 42;
@@ -96,6 +97,8 @@ int main(int argc, char** argv) {
       ->needs(model_opt);
   app.add_option("--device", device, "cpu, cuda or cuda:N")->capture_default_str();
   app.add_option("--precision", precision, "fp32, bf16 (CPUs with native bfloat16) or auto")->capture_default_str();
+  app.add_flag("--flip-average", flip_average,
+               "average each image's disparity with its mirror image's (Monodepth2's post-processing; twice the work)");
   app.add_option("--batch", batch, "images per forward")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--max-images", max_images, "evaluate at most N entries, evenly spaced (0 = all)")
       ->capture_default_str()
@@ -176,6 +179,9 @@ int main(int argc, char** argv) {
     robust = r;
   }
 
+  if (store && flip_average) {
+    return Fail(kBadArguments, InvalidArgumentError("--store records the model's own numbers; drop --flip-average"));
+  }
   if (store && precision != "fp32") {
     return Fail(kBadArguments, InvalidArgumentError("--store records the model's fp32 numbers; drop --precision " + precision));
   }
@@ -184,6 +190,7 @@ int main(int argc, char** argv) {
     DepthEstimatorOptions eo;
     eo.device = device;
     eo.precision = precision;
+    eo.flip_average = flip_average;
     eo.max_batch = batch;
     auto est = DepthEstimator::Create(model, eo);
     if (!est.ok()) return Fail(kBadArguments, est.status().WithContext("cannot load model"));

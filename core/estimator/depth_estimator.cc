@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/estimator/flip_averaged_model.h"
 #include "core/model/disp_to_depth.h"
 
 namespace scat {
@@ -53,6 +54,7 @@ StatusOr<std::unique_ptr<DepthEstimator>> DepthEstimator::Create(std::shared_ptr
                                                                  const DepthEstimatorOptions& options) {
   if (!model) return InvalidArgumentError("DepthEstimator needs a model");
   if (options.max_batch < 1) return InvalidArgumentError("max_batch must be at least 1");
+  if (options.flip_average) model = MakeFlipAveragedModel(std::move(model));
   return std::unique_ptr<DepthEstimator>(new DepthEstimator(std::move(model), options));
 }
 

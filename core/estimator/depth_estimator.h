@@ -40,6 +40,9 @@ struct DepthEstimatorOptions {
   std::string precision = "fp32";
   // Images per forward in EstimateBatch. Default: 8.
   int max_batch = 8;
+  // Flip averaging (flip_averaged_model.h): each image and its mirror in one forward, the
+  // disparities blended; twice the work. Default: false.
+  bool flip_average = false;
   // Network input size; 0 takes the checkpoint's (the size it was trained at). Default: 0.
   int input_width = 0;
   int input_height = 0;
