@@ -43,10 +43,14 @@ function(scat_component dir library)
   scat_mains(${dir} LIBS ${library})
 endfunction()
 
-# scat_mains(<dir> [LIBS l...]): each <dir>/<name>_main.cc becomes build/bin/scat-<name>.
+# scat_mains(<dir> [LIBS l...] [EXCLUDE name_main.cc...]): each <dir>/<name>_main.cc becomes
+# build/bin/scat-<name> (but those in EXCLUDE, which the folder builds itself).
 function(scat_mains dir)
-  cmake_parse_arguments(M "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(M "" "" "LIBS;EXCLUDE" ${ARGN})
   file(GLOB mains CONFIGURE_DEPENDS ${dir}/*_main.cc)
+  foreach(skip ${M_EXCLUDE})
+    list(REMOVE_ITEM mains ${dir}/${skip})
+  endforeach()
   foreach(main ${mains})
     get_filename_component(stem ${main} NAME_WE)
     string(REGEX REPLACE "_main$" "" stem ${stem})
