@@ -6,8 +6,9 @@
 // Who uses it: WriteFileAtomic (core/io/file.h) and through it every checkpoint, config and
 // result the project writes; ReadFile; the server's model watcher (Stat).
 //
-// Not covered yet: the clock (the watcher's poll and the batcher's deadlines still use
-// std::chrono and condition variables directly).
+// Not covered: the clock. The model watcher's decision is a poll-by-poll object tests drive
+// without time (server/engine/model_watcher.h: ModelFileWatch); the batcher's deadlines still
+// use std::chrono directly.
 //
 // Thread-safety: Env::Default() is safe from any thread; a WritableFile belongs to one.
 #pragma once

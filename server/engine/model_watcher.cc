@@ -16,15 +16,53 @@ FileSignature SignatureOf(const std::string& path, Env* env) {
   return sig;
 }
 
-ModelWatcher::ModelWatcher(ModelManager* models, double interval_seconds)
-    : models_(models), interval_seconds_(interval_seconds) {
-  // The served file's signature now, before the constructor returns: a replacement made right
-  // after the server is ready is a change to reload, not the baseline (taken at the first
+ModelFileWatch::ModelFileWatch(ModelManager* models, Env* env) : models_(models), env_(env) {
+  // The served file's signature now, before the watcher's thread starts: a replacement made
+  // right after the server is ready is a change to reload, not the baseline (taken at the first
   // poll, one interval later, it hid such a replacement: WatchTest failed that way under load).
   auto current = models_->Current();
-  std::string path = current ? current->path : std::string();
-  const FileSignature known = current ? SignatureOf(path) : FileSignature{};
-  thread_ = std::thread([this, path, known] { Loop(path, known); });
+  path_ = current ? current->path : std::string();
+  known_ = current ? SignatureOf(path_, env_) : FileSignature{};
+}
+
+bool ModelFileWatch::Poll() {
+  auto current = models_->Current();
+  if (!current) return false;
+  if (current->path != path_) {  // no model at the start, or another file was loaded (admin reload)
+    path_ = current->path;
+    known_ = SignatureOf(path_, env_);
+    has_pending_ = false;
+    return false;
+  }
+  const FileSignature sig = SignatureOf(path_, env_);
+  if (sig == known_ || sig.mtime_ns < 0) {
+    has_pending_ = false;  // unchanged, or missing for now (being replaced): wait
+    return false;
+  }
+  if (!has_pending_ || pending_ != sig) {
+    pending_ = sig;  // changed: reload once it holds still for one more poll
+    has_pending_ = true;
+    return false;
+  }
+  has_pending_ = false;
+  known_ = sig;  // tried once per change, whatever the outcome
+  ++attempts_;
+  spdlog::info("event=model_file_changed path={} size={}", path_, sig.size);
+  auto r = models_->Reload("");
+  if (r.ok()) {
+    spdlog::info("event=watch_reload result=ok model={} version={} previous_version={}", r->current.model_id,
+                 r->current.version, r->previous.version);
+    if (auto now = models_->Current()) path_ = now->path;
+  } else {
+    spdlog::warn("event=watch_reload result=refused path={} code={} message=\"{}\"", path_,
+                 StatusCodeName(r.status().code()), r.status().message());
+  }
+  return true;
+}
+
+ModelWatcher::ModelWatcher(ModelManager* models, double interval_seconds)
+    : watch_(models), interval_seconds_(interval_seconds) {
+  thread_ = std::thread([this] { Loop(); });
 }
 
 ModelWatcher::~ModelWatcher() { Stop(); }
@@ -43,51 +81,14 @@ int ModelWatcher::attempts() const {
   return attempts_;
 }
 
-void ModelWatcher::Loop(std::string path, FileSignature known) {
+void ModelWatcher::Loop() {
   const auto interval = std::chrono::duration<double>(interval_seconds_);
-  // path: the file the serving model came from; known: its signature when the watch began or
-  // a change was last tried.
-  // A new signature seen once, waiting to settle (a flag, not std::optional: GCC 12 -O3
-  // warns about std::optional<FileSignature> here).
-  bool has_pending = false;
-  FileSignature pending;
   std::unique_lock<std::mutex> lock(mu_);
   while (!cv_.wait_for(lock, interval, [&] { return stop_; })) {
     lock.unlock();
-    auto current = models_->Current();
-    if (current) {
-      if (current->path != path) {  // no model at the start, or another file was loaded (admin reload)
-        path = current->path;
-        known = SignatureOf(path);
-        has_pending = false;
-      } else {
-        const FileSignature sig = SignatureOf(path);
-        if (sig == known || sig.mtime_ns < 0) {
-          has_pending = false;  // unchanged, or missing for now (being replaced): wait
-        } else if (!has_pending || pending != sig) {
-          pending = sig;  // changed: reload once it holds still for one more poll
-          has_pending = true;
-        } else {
-          has_pending = false;
-          known = sig;  // tried once per change, whatever the outcome
-          spdlog::info("event=model_file_changed path={} size={}", path, sig.size);
-          {
-            std::lock_guard<std::mutex> l(mu_);
-            ++attempts_;
-          }
-          auto r = models_->Reload("");
-          if (r.ok()) {
-            spdlog::info("event=watch_reload result=ok model={} version={} previous_version={}", r->current.model_id,
-                         r->current.version, r->previous.version);
-            path = models_->Current() ? models_->Current()->path : path;
-          } else {
-            spdlog::warn("event=watch_reload result=refused path={} code={} message=\"{}\"", path,
-                         StatusCodeName(r.status().code()), r.status().message());
-          }
-        }
-      }
-    }
+    const bool attempted = watch_.Poll();
     lock.lock();
+    if (attempted) ++attempts_;
   }
 }
 

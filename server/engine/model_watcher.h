@@ -6,8 +6,12 @@
 // same confined, validated reload as the admin ReloadModel RPC: a bad file is refused, the
 // old model keeps serving, and that signature is not tried again until the file changes.
 //
-// Thread-safety: owns one polling thread; Stop() may be called from any thread. The model
-// manager must outlive the watcher.
+// ModelFileWatch is one poll's decision with no thread and no clock (tests drive it poll by
+// poll, without sleeping); ModelWatcher calls it every interval on its own thread.
+//
+// Thread-safety: ModelFileWatch is used by one thread at a time. ModelWatcher owns one polling
+// thread; Stop() may be called from any thread. The model manager (and the Env) must outlive
+// both.
 #pragma once
 
 #include <condition_variable>
@@ -34,6 +38,27 @@ struct FileSignature {
 // The file's signature; mtime_ns = -1 when it cannot be read (missing).
 FileSignature SignatureOf(const std::string& path, Env* env = Env::Default());
 
+class ModelFileWatch {
+ public:
+  // Takes the served file's signature now: a change after this is a change to reload.
+  explicit ModelFileWatch(ModelManager* models, Env* env = Env::Default());
+  // One poll: reads the served file's signature and, when a new one has held for two polls,
+  // reloads. Returns whether it attempted a reload (successful or refused).
+  bool Poll();
+  int attempts() const { return attempts_; }
+
+ private:
+  ModelManager* const models_;
+  Env* const env_;
+  std::string path_;     // the file the serving model came from
+  FileSignature known_;  // its signature when the watch began or a change was last tried
+  // A new signature seen once, waiting to settle (a flag, not std::optional: GCC 12 -O3
+  // warns about std::optional<FileSignature> here).
+  bool has_pending_ = false;
+  FileSignature pending_;
+  int attempts_ = 0;
+};
+
 class ModelWatcher {
  public:
   // Polls every `interval_seconds` (> 0) until Stop().
@@ -45,9 +70,9 @@ class ModelWatcher {
   int attempts() const;
 
  private:
-  void Loop(std::string path, FileSignature known);
+  void Loop();
 
-  ModelManager* const models_;
+  ModelFileWatch watch_;  // used by the polling thread only
   const double interval_seconds_;
   mutable std::mutex mu_;
   std::condition_variable cv_;

@@ -83,6 +83,48 @@ TEST_F(WatchTest, ARewrittenFileIsReloadedEvenWithTheSameWeights) {
   EXPECT_EQ(Reloads("refused"), 0);
 }
 
+// ModelFileWatch poll by poll, no thread and no sleep: a change is reloaded on the second
+// poll that sees it (settled), a file still changing between polls waits, a missing file
+// waits, a bad file is tried once and refused, the old model serving.
+TEST(ModelFileWatchTest, ReloadsOnTheSecondPollOfAChangeAndTriesABadFileOnce) {
+  ::scat::testing::TempDir tmp;
+  fs::create_directories(tmp / "models");
+  const fs::path served = fs::path(tmp / "models/serve.ckpt");
+  WriteTinyCheckpoint(served.string(), 1);
+  WriteTinyCheckpoint(tmp / "b.ckpt", 2);
+  WriteTinyCheckpoint(tmp / "c.ckpt", 3);
+  ModelManagerOptions mo;
+  mo.warmup_runs = 1;
+  ModelManager models(mo, nullptr, nullptr);
+  ASSERT_TRUE(models.Load(served.string()).ok());
+  const std::string first = models.Current()->identity.version;
+  ModelFileWatch watch(&models);
+  EXPECT_FALSE(watch.Poll());  // unchanged
+  EXPECT_FALSE(watch.Poll());
+
+  Replace(served, ReadBytes(tmp / "b.ckpt"));
+  EXPECT_FALSE(watch.Poll());  // seen once: waits for it to settle
+  Replace(served, ReadBytes(tmp / "c.ckpt"));
+  EXPECT_FALSE(watch.Poll());  // changed again between polls: waits again
+  EXPECT_EQ(models.Current()->identity.version, first);
+  EXPECT_TRUE(watch.Poll());  // the same signature twice: reloaded
+  const std::string third = models.Current()->identity.version;
+  EXPECT_NE(third, first);
+  EXPECT_EQ(watch.attempts(), 1);
+
+  fs::remove(served);
+  EXPECT_FALSE(watch.Poll());  // missing: waits, keeps serving
+  EXPECT_FALSE(watch.Poll());
+  const std::string bytes = ReadBytes(tmp / "b.ckpt");
+  Replace(served, bytes.substr(0, bytes.size() / 3));  // a truncated file
+  EXPECT_FALSE(watch.Poll());
+  EXPECT_TRUE(watch.Poll());  // tried: refused
+  EXPECT_EQ(models.Current()->identity.version, third);
+  EXPECT_FALSE(watch.Poll());  // the same bad file is not tried again
+  EXPECT_FALSE(watch.Poll());
+  EXPECT_EQ(watch.attempts(), 2);
+}
+
 TEST(FileSignature, ChangesWithContentsAndRename) {
   ::scat::testing::TempDir tmp;
   const fs::path p = tmp / "f";
