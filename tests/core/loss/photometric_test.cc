@@ -118,15 +118,14 @@ TEST(SmoothnessTest, ConstantDisparityIsZeroAndAStepIsKnown) {
   EXPECT_NEAR(EdgeAwareSmoothness(step, edge_img).item<double>(), std::exp(-0.5) / 7, 1e-6);
 }
 
-// A static pair (the source equals the target) with a random depth: the identity error is 0
-// everywhere, so auto-masking selects identity at (nearly) every pixel and the minimum is 0.
-TEST(MonodepthLossTest, AutomaskPicksIdentityOnAStaticPair) {
-  const int h = 32, w = 64;
-  auto target = Noise(h, w, 4);
-  auto K = IntrinsicsMatrix({}, w, h).unsqueeze(0);
+// Loss inputs for a (1, 3, h, w) target and two sources: a small forward motion with a turn,
+// the default intrinsics, random disparities at 4 scales, the target's area pyramid.
+LossInputs TwoSourceInputs(const torch::Tensor& target, std::vector<torch::Tensor> sources) {
+  const int64_t h = target.size(2), w = target.size(3);
+  auto K = IntrinsicsMatrix({}, static_cast<int>(w), static_cast<int>(h)).unsqueeze(0);
   LossInputs in;
   in.target = target;
-  in.sources = {target.clone(), target.clone()};
+  in.sources = std::move(sources);
   auto aa = torch::tensor({0.0f, 0.02f, 0.0f}).view({1, 1, 3});
   auto t = torch::tensor({0.0f, 0.0f, 0.3f}).view({1, 1, 3});
   in.transforms = {TransformFromParameters(aa, t, true), TransformFromParameters(aa, t, false)};
@@ -139,6 +138,14 @@ TEST(MonodepthLossTest, AutomaskPicksIdentityOnAStaticPair) {
                     .size(std::vector<int64_t>{h >> s, w >> s})
                     .mode(torch::kArea)));
   }
+  return in;
+}
+
+// A static pair (the source equals the target) with a random depth: the identity error is 0
+// everywhere, so auto-masking selects identity at (nearly) every pixel and the minimum is 0.
+TEST(MonodepthLossTest, AutomaskPicksIdentityOnAStaticPair) {
+  auto target = Noise(32, 64, 4);
+  LossInputs in = TwoSourceInputs(target, {target.clone(), target.clone()});
   MonodepthLossOptions opt;
   opt.identity_noise = 0;
   opt.smoothness_weight = 0;
@@ -156,25 +163,8 @@ TEST(MonodepthLossTest, AutomaskPicksIdentityOnAStaticPair) {
 // (target statistics, identity errors with their noise, rays) gives exactly what computing
 // them again gives, and with noise on it reuses the first loss's draw instead of its own.
 TEST(MonodepthLossTest, SharedFramePartGivesTheSameLossAndReusesTheNoise) {
-  const int h = 32, w = 64;
   torch::manual_seed(5);
-  auto target = Noise(h, w, 4);
-  auto K = IntrinsicsMatrix({}, w, h).unsqueeze(0);
-  LossInputs in;
-  in.target = target;
-  in.sources = {Noise(h, w, 6), Noise(h, w, 7)};
-  auto aa = torch::tensor({0.0f, 0.02f, 0.0f}).view({1, 1, 3});
-  auto t = torch::tensor({0.0f, 0.0f, 0.3f}).view({1, 1, 3});
-  in.transforms = {TransformFromParameters(aa, t, true), TransformFromParameters(aa, t, false)};
-  in.K = K;
-  in.inv_K = torch::inverse(K);
-  for (int s = 0; s < 4; ++s) {
-    in.disparities.push_back(torch::rand({1, 1, h >> s, w >> s}));
-    in.target_pyramid.push_back(torch::nn::functional::interpolate(
-        target, torch::nn::functional::InterpolateFuncOptions()
-                    .size(std::vector<int64_t>{h >> s, w >> s})
-                    .mode(torch::kArea)));
-  }
+  const LossInputs in = TwoSourceInputs(Noise(32, 64, 4), {Noise(32, 64, 6), Noise(32, 64, 7)});
   MonodepthLossOptions opt;
   opt.identity_noise = 0;
   opt.keep_maps = true;
