@@ -19,7 +19,10 @@ option(SCAT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 # address,undefined or thread; scripts/test.sh sets it from SCAT_SANITIZE (docs/hardening.md).
 set(SCAT_SANITIZE "" CACHE STRING "sanitizers, e.g. address,undefined or thread (empty: none)")
 if(SCAT_SANITIZE)
-  add_compile_options(-fsanitize=${SCAT_SANITIZE} -fno-omit-frame-pointer -g)
+  # -O1 (after the build type's -O3, so it wins): sanitizer builds compile twice as fast and
+  # GCC's flow warnings, which the instrumentation makes misfire at -O2 and above
+  # (-Wmaybe-uninitialized inside libstdc++'s <regex>), stay quiet; the rest of -Werror holds.
+  add_compile_options(-fsanitize=${SCAT_SANITIZE} -fno-omit-frame-pointer -g -O1 -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=${SCAT_SANITIZE})
   if(SCAT_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)
