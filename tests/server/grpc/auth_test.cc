@@ -1,7 +1,11 @@
 // Bearer-token authentication: for every RPC, or for the admin RPC only; health stays open.
 #include <gtest/gtest.h>
 
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
+
 #include <fstream>
+#include <sstream>
 
 #include "tests/server/server_test_util.h"
 
@@ -74,6 +78,48 @@ TEST_P(AuthTest, TokenIsRequiredWhereConfigured) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scopes, AuthTest, ::testing::Values("all", "admin"));
+
+// The token never reaches the log, at any level: not the configured one, not a wrong one a
+// client sends, not on a refused or an accepted call, nor when the server starts and stops.
+TEST(AuthLogging, NoTokenIsLoggedAtAnyLevel) {
+  std::ostringstream captured;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(captured);
+  auto logger = spdlog::default_logger();
+  const auto level = logger->level();
+  logger->sinks().push_back(sink);
+  logger->set_level(spdlog::level::trace);
+  {
+    ::scat::testing::TempDir tmp;
+    std::ofstream(tmp / "token") << "s3cret-token\n";
+    ServerOptions o = TestOptions();
+    o.auth_token_file = tmp / "token";
+    auto model = std::make_shared<FakeDepthModel>();
+    auto server = DepthServer::Create(o, FakeLoader(model)).value();
+    ASSERT_TRUE(server->LoadInitialModel().ok());
+    auto stub = pb::DepthService::NewStub(Connect(*server));
+    for (const std::string& auth : {std::string("Bearer s3cret-token"), std::string("Bearer wr0ng-guess"),
+                                    std::string("s3cret-token"), std::string()}) {
+      pb::EstimateResponse resp;
+      auto ctx = Ctx();
+      if (!auth.empty()) ctx->AddMetadata("authorization", auth);
+      (void)stub->Estimate(ctx.get(), RawRequest(64, 64), &resp);
+      pb::ReloadModelResponse r;
+      auto ctx2 = Ctx();
+      if (!auth.empty()) ctx2->AddMetadata("authorization", auth);
+      (void)stub->ReloadModel(ctx2.get(), pb::ReloadModelRequest(), &r);
+    }
+    server->Shutdown();
+  }
+  logger->flush();
+  logger->sinks().pop_back();
+  logger->set_level(level);
+  const std::string text = captured.str();
+  EXPECT_FALSE(text.empty());  // the server did log (start, reloads, shutdown)
+  EXPECT_EQ(text.find("s3cret"), std::string::npos) << text;
+  EXPECT_EQ(text.find("wr0ng-guess"), std::string::npos) << text;
+}
+
+
 
 TEST(AuthOptions, MissingTokenFileAndBadScopeAreRefused) {
   ServerOptions o = TestOptions();
