@@ -16,7 +16,7 @@ option(SCAT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SCAT_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 # Sanitizers for every target of ours (the Debian libraries stay uninstrumented):
-# address,undefined or thread; scripts/test.sh sets it from SCAT_SANITIZE (docs/hardening.md).
+# address,undefined or thread; scripts/test.sh sets it from SCAT_SANITIZE (docs/reliability.md).
 set(SCAT_SANITIZE "" CACHE STRING "sanitizers, e.g. address,undefined or thread (empty: none)")
 if(SCAT_SANITIZE)
   # -O1 (after the build type's -O3, so it wins): sanitizer builds compile twice as fast and
