@@ -4,6 +4,11 @@
 file(GLOB_RECURSE SCAT_CLIENT_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cc)
 add_library(scat_clients STATIC ${SCAT_CLIENT_SRCS})
 target_link_libraries(scat_clients PUBLIC scat_proto gRPC::grpc++)
+# A sanitizer build's client archives need the sanitizer runtime in whatever links them,
+# the installed package's users included (exported with the target).
+if(SCAT_SANITIZE)
+  target_link_options(scat_clients INTERFACE -fsanitize=${SCAT_SANITIZE})
+endif()
 target_include_directories(scat_clients PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                               $<INSTALL_INTERFACE:include/scatdepth_client>)
 target_compile_options(scat_clients PRIVATE ${SCAT_WARNINGS})
@@ -63,5 +68,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scatdepth_clientConfig.cmake
         DESTINATION ${SCAT_CLIENT_CMAKE_DIR} COMPONENT client)
 # pkg-config: the prefix is fixed at configure time (CMAKE_INSTALL_PREFIX); `pkg-config
 # --define-prefix` relocates it to wherever the .pc file was installed.
+set(SCAT_CLIENT_EXTRA_LIBS "")
+if(SCAT_SANITIZE)
+  set(SCAT_CLIENT_EXTRA_LIBS "-fsanitize=${SCAT_SANITIZE}")  # as the exported target's link options
+endif()
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/scatdepth_client.pc.in ${CMAKE_CURRENT_BINARY_DIR}/scatdepth_client.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scatdepth_client.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT client)

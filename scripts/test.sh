@@ -19,6 +19,8 @@ if [ -n "$SANITIZE" ]; then
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
   export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/tsan.supp}
+  # OpenCV's camera back ends leak what they allocate when probing hardware (fuzz/lsan.supp).
+  export OPENCV_VIDEOIO_PRIORITY_FIREWIRE=0 OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0
 fi
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}

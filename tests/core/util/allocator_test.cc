@@ -12,6 +12,11 @@ namespace {
 // The test main() has already applied the policy (tests/test_main.cc); applying it again is
 // harmless and returns the same description.
 TEST(AllocatorTest, LargeBlocksComeFromTheHeapAndStayThereAfterFree) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // The sanitizers replace glibc's malloc, so mallopt has nothing to configure.
+  ASSERT_EQ(ConfigureAllocator(), "malloc=system (mallopt refused)");
+  GTEST_SKIP() << "glibc's malloc is replaced by the sanitizer's allocator in this build";
+#endif
   ASSERT_EQ(ConfigureAllocator(), "malloc=retain (no mmap, no trim, one arena)");
   const size_t kBytes = size_t{96} << 20;  // above glibc's largest mmap threshold (32 MiB)
   const struct mallinfo2 before = mallinfo2();
