@@ -1,6 +1,6 @@
 // Ten SIGKILLs of a real scat-train run (issue "Hardening": kill -9 at 10 random moments, inside
 // a checkpoint write too), each resumed and compared with the uninterrupted run. About 3-4
-// minutes on 2 cores (eleven runs that save a 330 MB checkpoint every step), hence `slow`:
+// minutes on 2 cores (eleven runs that save a 330 MB checkpoint every step; 131 s quiet), hence `slow`:
 //   SCAT_TEST_LABELS=slow scripts/test.sh   or   build/bin/test_trainer_slow --gtest_filter='ResumeTest.*'
 #include <gtest/gtest.h>
 
