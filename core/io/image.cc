@@ -64,8 +64,13 @@ Status CheckLimits(int w, int h, const ImageLimits& limits) {
 
 StatusOr<cv::Mat> DecodeImage(std::string_view bytes, const ImageLimits& limits) {
   if (bytes.empty()) return InvalidArgumentError("empty image data");
+  // Only PNG and JPEG reach a decoder, their size checked from the header first. OpenCV would
+  // take any format it knows (TIFF, PNM, DICOM, JPEG 2000, GDAL's, ...) and allocate what
+  // their headers declare before any limit applies; the libFuzzer run of 2026-12-24 drove
+  // them past 2 GB.
   auto size = ProbeImageSize(bytes);
-  if (size.ok()) RETURN_IF_ERROR(CheckLimits(size->width, size->height, limits));
+  if (!size.ok()) return InvalidArgumentError("cannot decode image: unknown or malformed format");
+  RETURN_IF_ERROR(CheckLimits(size->width, size->height, limits));
   cv::Mat img;
   try {
     cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
@@ -73,10 +78,7 @@ StatusOr<cv::Mat> DecodeImage(std::string_view bytes, const ImageLimits& limits)
   } catch (const cv::Exception& e) {
     return InvalidArgumentError(std::string("cannot decode image: ") + e.what());
   }
-  if (img.empty()) {
-    if (!size.ok()) return InvalidArgumentError("cannot decode image: unknown or malformed format");
-    return InvalidArgumentError("cannot decode image: corrupt or truncated data");
-  }
+  if (img.empty()) return InvalidArgumentError("cannot decode image: corrupt or truncated data");
   RETURN_IF_ERROR(CheckLimits(img.cols, img.rows, limits));
   return img;
 }

@@ -96,6 +96,23 @@ TEST(ImageTest, PngAndJpegRoundTripWithProbedSize) {
   EXPECT_EQ(jsize->height, 45);
 }
 
+// Formats other than PNG and JPEG never reach a decoder: a valid BMP and TIFF, and a PNM
+// whose header declares 100000 x 100000 pixels (which OpenCV would allocate), are refused
+// from their first bytes (regression of the image_decode libFuzzer run, 2026-12-24).
+TEST(ImageTest, OnlyPngAndJpegAreDecoded) {
+  std::vector<uchar> bmp, tiff;
+  ASSERT_TRUE(cv::imencode(".bmp", cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)), bmp));
+  ASSERT_TRUE(cv::imencode(".tiff", cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)), tiff));
+  const std::string pnm = "P5\n100000 100000\n255\n" + std::string(64, '\0');
+  for (const std::string& bytes : {std::string(bmp.begin(), bmp.end()), std::string(tiff.begin(), tiff.end()), pnm}) {
+    auto d = DecodeImage(bytes);
+    ASSERT_FALSE(d.ok());
+    EXPECT_EQ(d.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_EQ(d.status().message(), "cannot decode image: unknown or malformed format");
+  }
+  EXPECT_TRUE(DecodeImage(*EncodePng(Gradient(16, 16))).ok());
+}
+
 TEST(ImageTest, BadInputsGetSpecificErrors) {
   EXPECT_EQ(DecodeImage("").status().code(), StatusCode::kInvalidArgument);
   auto garbage = DecodeImage("this is not an image at all");
