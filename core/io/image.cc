@@ -64,10 +64,11 @@ Status CheckLimits(int w, int h, const ImageLimits& limits) {
 
 StatusOr<cv::Mat> DecodeImage(std::string_view bytes, const ImageLimits& limits) {
   if (bytes.empty()) return InvalidArgumentError("empty image data");
-  // Only PNG and JPEG reach a decoder, their size checked from the header first. OpenCV would
-  // take any format it knows (TIFF, PNM, DICOM, JPEG 2000, GDAL's, ...) and allocate what
-  // their headers declare before any limit applies; the libFuzzer run of 2026-12-24 drove
-  // them past 2 GB.
+  // Only what the probe reads as PNG or JPEG reaches a decoder, its size checked first. OpenCV
+  // would also take bytes the probe refuses (libjpeg skips junk to a later frame header) and
+  // any other format it knows (TIFF, PNM, DICOM, JPEG 2000, GDAL's), allocating what their
+  // headers declare before any limit applies: a 199-byte input found by libFuzzer on
+  // 2026-12-24 took 2.16 GB (fuzz/known/).
   auto size = ProbeImageSize(bytes);
   if (!size.ok()) return InvalidArgumentError("cannot decode image: unknown or malformed format");
   RETURN_IF_ERROR(CheckLimits(size->width, size->height, limits));

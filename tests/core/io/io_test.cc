@@ -96,15 +96,22 @@ TEST(ImageTest, PngAndJpegRoundTripWithProbedSize) {
   EXPECT_EQ(jsize->height, 45);
 }
 
-// Formats other than PNG and JPEG never reach a decoder: a valid BMP and TIFF, and a PNM
-// whose header declares 100000 x 100000 pixels (which OpenCV would allocate), are refused
-// from their first bytes (regression of the image_decode libFuzzer run, 2026-12-24).
+// Only what the header probe reads as PNG or JPEG reaches a decoder: a valid BMP and TIFF, a
+// PNM whose header declares 100000 x 100000 pixels, and the 199-byte malformed JPEG that took
+// 2.16 GB through OpenCV's libjpeg (fuzz/known/, libFuzzer 2026-12-24) are refused at once.
 TEST(ImageTest, OnlyPngAndJpegAreDecoded) {
   std::vector<uchar> bmp, tiff;
   ASSERT_TRUE(cv::imencode(".bmp", cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)), bmp));
   ASSERT_TRUE(cv::imencode(".tiff", cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)), tiff));
   const std::string pnm = "P5\n100000 100000\n255\n" + std::string(64, '\0');
-  for (const std::string& bytes : {std::string(bmp.begin(), bmp.end()), std::string(tiff.begin(), tiff.end()), pnm}) {
+  std::vector<std::string> inputs = {std::string(bmp.begin(), bmp.end()), std::string(tiff.begin(), tiff.end()), pnm};
+  // ctest runs the tests in the source root.
+  if (auto oom = ReadFile("fuzz/known/image_decode_oom_before_fix.bin"); oom.ok()) {
+    inputs.push_back(*oom);
+  } else {
+    ADD_FAILURE() << oom.status();
+  }
+  for (const std::string& bytes : inputs) {
     auto d = DecodeImage(bytes);
     ASSERT_FALSE(d.ok());
     EXPECT_EQ(d.status().code(), StatusCode::kInvalidArgument);
