@@ -416,6 +416,55 @@ class Unpickler {
   std::unordered_map<std::string, Ref> storages_;
 };
 
+// The largest uncompressed size any entry of the zip's central directory declares (zip64
+// sizes included), so that no record is allocated at a size the file cannot hold: LibTorch's
+// getRecord allocates the declared size before reading (a 10-minute libFuzzer run found a
+// 1.6 KB file declaring 4 GiB; fuzz/known/). torch.save stores its records uncompressed, so a
+// real record is never larger than the file. DATA_LOSS when the directory cannot be read.
+StatusOr<uint64_t> LargestDeclaredRecord(const std::string& b) {
+  auto u16 = [&](size_t at) -> uint64_t { return static_cast<uint8_t>(b[at]) | (static_cast<uint8_t>(b[at + 1]) << 8); };
+  auto u32 = [&](size_t at) -> uint64_t { return u16(at) | (u16(at + 2) << 16); };
+  auto u64 = [&](size_t at) -> uint64_t { return u32(at) | (u32(at + 4) << 32); };
+  const Status bad = DataLossError("corrupt torch.save zip: unreadable central directory");
+  if (b.size() < 22) return bad;
+  // The end-of-central-directory record: the last one within the final 64 KiB + 22 bytes.
+  size_t eocd = std::string::npos;
+  for (size_t i = b.size() - 22 + 1; i-- > 0 && b.size() - i <= 65557;) {
+    if (u32(i) == 0x06054b50) {
+      eocd = i;
+      break;
+    }
+  }
+  if (eocd == std::string::npos) return bad;
+  uint64_t entries = u16(eocd + 10), offset = u32(eocd + 16);
+  if (entries == 0xFFFF || offset == 0xFFFFFFFF) {  // zip64: locator just before, then the zip64 record
+    if (eocd < 20 || u32(eocd - 20) != 0x07064b50) return bad;
+    const uint64_t z = u64(eocd - 20 + 8);
+    if (z > b.size() - 56 || u32(z) != 0x06064b50) return bad;
+    entries = u64(z + 32);
+    offset = u64(z + 48);
+  }
+  uint64_t largest = 0;
+  size_t at = offset;
+  for (uint64_t n = 0; n < entries; ++n) {
+    if (at > b.size() || b.size() - at < 46 || u32(at) != 0x02014b50) return bad;
+    uint64_t size = u32(at + 24);
+    const size_t name = u16(at + 28), extra = u16(at + 30), comment = u16(at + 32);
+    if (b.size() - at - 46 < name + extra + comment) return bad;
+    if (size == 0xFFFFFFFF) {  // the zip64 extra field (id 1) holds it, first of its values
+      for (size_t e = at + 46 + name, end = e + extra; e + 4 <= end;) {
+        const size_t id = u16(e), len = u16(e + 2);
+        if (e + 4 + len > end) return bad;
+        if (id == 1 && len >= 8) size = u64(e + 4);
+        e += 4 + len;
+      }
+    }
+    largest = std::max(largest, size);
+    at += 46 + name + extra + comment;
+  }
+  return largest;
+}
+
 StatusOr<TorchSaveFile> Decode(const std::string& bytes, const std::string& path) {
   if (bytes.size() < 4 || std::memcmp(bytes.data(), "PK\x03\x04", 4) != 0) {
     if (bytes.size() >= 2 && static_cast<uint8_t>(bytes[0]) == op::kProto)
@@ -423,6 +472,11 @@ StatusOr<TorchSaveFile> Decode(const std::string& bytes, const std::string& path
           "legacy torch.save format; re-save with: python3 -c \"import torch; torch.save(torch.load('" + path +
           "', map_location='cpu'), '" + path + "', _use_new_zipfile_serialization=True)\"");
     return DataLossError("not a torch.save zip file (no zip signature)");
+  }
+  ASSIGN_OR_RETURN(const uint64_t largest, LargestDeclaredRecord(bytes));
+  if (largest > bytes.size()) {
+    return DataLossError("corrupt torch.save zip: a record declares " + std::to_string(largest) +
+                         " bytes, more than the whole file (" + std::to_string(bytes.size()) + ")");
   }
   try {
     caffe2::serialize::PyTorchStreamReader zip(std::make_shared<BytesAdapter>(bytes));

@@ -381,6 +381,19 @@ TEST(TorchSaveTest, GarbageIsAnErrorNotACrash) {
   }
 }
 
+// A zip entry that declares more bytes than the whole file is refused before LibTorch's
+// getRecord allocates that size (the 1.6 KB input of the 10-minute libFuzzer run of
+// 2026-12-24 declares 4 GiB; fuzz/known/). ctest runs the tests in the source root.
+TEST(TorchSaveTest, ARecordLargerThanTheFileIsRefusedBeforeAllocation) {
+  auto bytes = ReadFile("fuzz/known/torch_save_record_4gib.zip");
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  auto d = DecodeTorchSave(*bytes);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.status().code(), StatusCode::kDataLoss);
+  EXPECT_NE(d.status().message().find("a record declares 4294967295 bytes, more than the whole file"), std::string::npos)
+      << d.status();
+}
+
 TEST(TorchSaveTest, UnsupportedAndMalformedPickles) {
   auto code = [](const std::string& pkl, const std::vector<std::pair<std::string, std::string>>& extra = {}) {
     return DecodeTorchSave(MakeZip(pkl, extra)).status();
