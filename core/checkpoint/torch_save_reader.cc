@@ -440,7 +440,7 @@ StatusOr<uint64_t> LargestDeclaredRecord(const std::string& b) {
   if (entries == 0xFFFF || offset == 0xFFFFFFFF) {  // zip64: locator just before, then the zip64 record
     if (eocd < 20 || u32(eocd - 20) != 0x07064b50) return bad;
     const uint64_t z = u64(eocd - 20 + 8);
-    if (z > b.size() - 56 || u32(z) != 0x06064b50) return bad;
+    if (b.size() < 56 || z > b.size() - 56 || u32(z) != 0x06064b50) return bad;
     entries = u64(z + 32);
     offset = u64(z + 48);
   }

@@ -392,6 +392,13 @@ TEST(TorchSaveTest, ARecordLargerThanTheFileIsRefusedBeforeAllocation) {
   EXPECT_EQ(d.status().code(), StatusCode::kDataLoss);
   EXPECT_NE(d.status().message().find("a record declares 4294967295 bytes, more than the whole file"), std::string::npos)
       << d.status();
+  // The second 10-minute run's input: a file under 56 bytes whose zip64 locator points past
+  // its end (the size check first read out of bounds).
+  auto small = ReadFile("fuzz/known/torch_save_zip64_locator_small_file.zip");
+  ASSERT_TRUE(small.ok()) << small.status();
+  auto e = DecodeTorchSave(*small);
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.status().code(), StatusCode::kDataLoss) << e.status();
 }
 
 TEST(TorchSaveTest, UnsupportedAndMalformedPickles) {
