@@ -13,6 +13,8 @@ StatusOr<std::string> ReadFile(const std::string& path, Env* env) { return env->
 
 Status MakeDirs(const std::string& path, Env* env) { return env->MakeDirs(path); }
 
+bool IsAtomicWriteTemporary(const std::string& file_name) { return file_name.find(".tmp.") != std::string::npos; }
+
 Status WriteFileAtomic(const std::string& path, std::string_view bytes, Env* env) {
   static std::atomic<unsigned> counter{0};
   const fs::path final_path(path);

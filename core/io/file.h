@@ -24,6 +24,10 @@ StatusOr<std::string> ReadFile(const std::string& path, Env* env = Env::Default(
 // The bytes go out in chunks of 1 MiB; a full disk is RESOURCE_EXHAUSTED.
 Status WriteFileAtomic(const std::string& path, std::string_view bytes, Env* env = Env::Default());
 
+// Whether `file_name` (no directory) is one of WriteFileAtomic's temporaries
+// ("<name>.tmp.<pid>.<n>"), e.g. left behind by a writer that was killed.
+bool IsAtomicWriteTemporary(const std::string& file_name);
+
 // Creates a directory and its parents (OK when it exists).
 Status MakeDirs(const std::string& path, Env* env = Env::Default());
 

@@ -412,11 +412,11 @@ StatusOr<TrainSummary> Trainer::Run(const std::atomic<bool>* stop) {
         return FailedPreconditionError(config_.output_dir +
                                        " already holds a run (last.ckpt): resume it with --resume or choose another output.dir");
       }
-      // Temporary files of a writer that was killed mid-write (WriteFileAtomic names them
-      // <file>.tmp.<pid>.<n>): this run owns the folder now, and each can be as large as a checkpoint.
+      // Temporary files of a writer that was killed mid-write: this run owns the folder now,
+      // and each can be as large as a checkpoint.
       for (const auto& e : fs::directory_iterator(config_.output_dir, ec)) {
         const std::string name = e.path().filename().string();
-        if (e.is_regular_file() && name.find(".tmp.") != std::string::npos) {
+        if (e.is_regular_file() && IsAtomicWriteTemporary(name)) {
           std::error_code rm;
           fs::remove(e.path(), rm);
           if (rm) {

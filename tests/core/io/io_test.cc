@@ -99,6 +99,12 @@ TEST(ImageTest, PngAndJpegRoundTripWithProbedSize) {
 // Only what the header probe reads as PNG or JPEG reaches a decoder: a valid BMP and TIFF, a
 // PNM whose header declares 100000 x 100000 pixels, and the 199-byte malformed JPEG that took
 // 2.16 GB through OpenCV's libjpeg (fuzz/known/, libFuzzer 2026-12-24) are refused at once.
+TEST(FileTest, AtomicWriteTemporariesAreRecognised) {
+  EXPECT_TRUE(IsAtomicWriteTemporary("last.ckpt.tmp.4242.0"));
+  EXPECT_FALSE(IsAtomicWriteTemporary("last.ckpt"));
+  EXPECT_FALSE(IsAtomicWriteTemporary("config.yaml"));
+}
+
 TEST(ImageTest, OnlyPngAndJpegAreDecoded) {
   std::vector<uchar> bmp, tiff;
   ASSERT_TRUE(cv::imencode(".bmp", cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)), bmp));
