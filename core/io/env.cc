@@ -21,6 +21,13 @@ Status ErrnoStatus(const std::string& what, const std::string& path, int err) {
   return InternalError(m);
 }
 
+Env::Clock::time_point Env::Now() { return Clock::now(); }
+
+bool Env::WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock, Clock::time_point until,
+                    const std::function<bool()>& done) {
+  return cv.wait_until(lock, until, done);
+}
+
 namespace {
 
 class PosixWritableFile : public WritableFile {

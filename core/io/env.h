@@ -1,20 +1,23 @@
-// Env: the operating-system calls that file writing and file watching go through (LevelDB's
-// idea), so that a test can make them fail. Env::Default() is the real file system; tests
+// Env: the operating-system calls that file writing, file watching and waiting on time go
+// through (LevelDB's idea), so that a test can make them fail or move the clock. Env::Default() is the real file system; tests
 // wrap it (tests/core/io/fault_env.h) to fail the Nth write, write short, fail fsync, fill
 // the disk or fail the rename, and check that nothing already written is damaged.
 //
 // Who uses it: WriteFileAtomic (core/io/file.h) and through it every checkpoint, config and
-// result the project writes; ReadFile; the server's model watcher (Stat).
-//
-// Not covered: the clock. The model watcher's decision is a poll-by-poll object tests drive
-// without time (server/engine/model_watcher.h: ModelFileWatch); the batcher's deadlines still
-// use std::chrono directly.
+// result the project writes; ReadFile; the server's model watcher (Stat, and its polling
+// interval through WaitUntil); the batcher (server/engine/batcher.h): frame deadlines, the
+// batching delay and the probe's quiet time read Now() and wait with WaitUntil, so a test
+// clock (tests/core/io/manual_clock_env.h) decides them without sleeping.
 //
 // Thread-safety: Env::Default() is safe from any thread; a WritableFile belongs to one.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 
@@ -52,6 +55,15 @@ class Env {
   // NOT_FOUND when missing.
   virtual StatusOr<FileStat> Stat(const std::string& path) = 0;
   virtual Status MakeDirs(const std::string& path) = 0;
+
+  // The monotonic clock every deadline and delay is measured on. Default: steady_clock.
+  using Clock = std::chrono::steady_clock;
+  virtual Clock::time_point Now();
+  // Blocks on `cv` (with `lock` held, as condition_variable::wait_until) until `done()` is
+  // true or Now() has reached `until`, and returns done(). Whoever makes done() true
+  // notifies `cv`. Default: cv.wait_until on the steady clock.
+  virtual bool WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock,
+                         Clock::time_point until, const std::function<bool()>& done);
 };
 
 // Status for an errno of an operation on a path: ENOENT → NOT_FOUND, EACCES/EPERM/EROFS →

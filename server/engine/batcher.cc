@@ -20,17 +20,19 @@ double SecondsBetween(BatchJob::Clock::time_point a, BatchJob::Clock::time_point
 
 }  // namespace
 
-StatusOr<std::unique_ptr<Batcher>> Batcher::Create(const BatcherOptions& options, EngineMetrics* metrics) {
+StatusOr<std::unique_ptr<Batcher>> Batcher::Create(const BatcherOptions& options, EngineMetrics* metrics, Env* env) {
+  if (env == nullptr) return InvalidArgumentError("batcher without an Env");
   if (options.max_batch_size < 1) return InvalidArgumentError("max_batch_size must be at least 1");
   if (options.max_queue_size < 1) return InvalidArgumentError("max_queue_size must be at least 1");
   if (options.max_background_queue_size < 1)
     return InvalidArgumentError("max_background_queue_size must be at least 1");
   if (options.inference_threads < 1) return InvalidArgumentError("inference_threads must be at least 1");
   if (options.max_queue_delay_us < 0) return InvalidArgumentError("max_queue_delay_us must not be negative");
-  return std::unique_ptr<Batcher>(new Batcher(options, metrics));
+  return std::unique_ptr<Batcher>(new Batcher(options, metrics, env));
 }
 
-Batcher::Batcher(BatcherOptions options, EngineMetrics* metrics) : options_(options), metrics_(metrics) {
+Batcher::Batcher(BatcherOptions options, EngineMetrics* metrics, Env* env)
+    : options_(options), metrics_(metrics), env_(env) {
   for (int i = 0; i < options_.inference_threads; ++i) threads_.emplace_back([this] { Loop(); });
 }
 
@@ -59,7 +61,7 @@ Status Batcher::Submit(std::shared_ptr<BatchJob> job) {
     return ResourceExhaustedError("request queue is full (" + std::to_string(cap) + " " +
                                   PriorityName(job->priority) +
                                   " frames waiting); retry with backoff or add capacity");
-  job->enqueued = BatchJob::Clock::now();
+  job->enqueued = env_->Now();
   if (live) {
     if (last_arrival_ != BatchJob::Clock::time_point{}) {
       const double gap = std::min(10.0, SecondsBetween(last_arrival_, job->enqueued));
@@ -110,7 +112,7 @@ void Batcher::PublishDepths() {
 
 bool Batcher::ProbeMayRun(BatchJob::Clock::time_point* retry_at) const {
   using Clock = BatchJob::Clock;
-  const auto now = Clock::now();
+  const auto now = env_->Now();
   const auto since = [](double s) {
     return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   };
@@ -137,7 +139,7 @@ void Batcher::Loop() {
       // Only probe frames wait: they start once live traffic has been quiet long enough.
       BatchJob::Clock::time_point retry_at;
       if (!ProbeMayRun(&retry_at)) {
-        cv_.wait_until(lock, retry_at, [this] { return stopped_ || !live_.empty() || !background_.empty(); });
+        env_->WaitUntil(cv_, lock, retry_at, [this] { return stopped_ || !live_.empty() || !background_.empty(); });
         continue;
       }
     }
@@ -147,19 +149,19 @@ void Batcher::Loop() {
     const bool single = batch.size() == 1;
     if (live) ++live_running_;
     lock.unlock();
-    const double seconds = Run(std::move(batch));
+    BatchJob::Clock::time_point finished;
+    const double seconds = Run(std::move(batch), &finished);
     lock.lock();
     if (single) single_forward_ewma_ = single_forward_ewma_ == 0 ? seconds : 0.8 * single_forward_ewma_ + 0.2 * seconds;
     if (live) {
       --live_running_;
-      last_finish_ = BatchJob::Clock::now();
+      last_finish_ = finished;
       cv_.notify_all();  // a thread waiting to run a probe frame looks again
     }
   }
 }
 
 std::vector<std::shared_ptr<BatchJob>> Batcher::TakeBatch(std::unique_lock<std::mutex>& lock) {
-  using Clock = BatchJob::Clock;
   const bool probe_only = live_.empty() && background_.empty();
   // Probe frames run one per forward pass, so that a live frame arriving meanwhile waits
   // for one frame's pass at most.
@@ -168,12 +170,12 @@ std::vector<std::shared_ptr<BatchJob>> Batcher::TakeBatch(std::unique_lock<std::
     // Wait for the batch to fill, at most until the oldest frame has waited the delay.
     const auto& oldest = !live_.empty() ? live_.front() : background_.front();
     const auto until = oldest->enqueued + std::chrono::microseconds(options_.max_queue_delay_us);
-    cv_.wait_until(lock, until, [&] { return stopped_ || live_.size() + background_.size() >= max; });
+    env_->WaitUntil(cv_, lock, until, [&] { return stopped_ || live_.size() + background_.size() >= max; });
     if (stopped_ || (live_.empty() && background_.empty())) return {};
   }
   std::vector<std::shared_ptr<BatchJob>> batch, dropped;
   std::shared_ptr<const LoadedModel> model;
-  const auto now = Clock::now();
+  const auto now = env_->Now();
   std::vector<std::deque<std::shared_ptr<BatchJob>>*> queues;
   if (probe_only) queues = {&probe_};
   else queues = {&live_, &background_};
@@ -213,9 +215,8 @@ std::vector<std::shared_ptr<BatchJob>> Batcher::TakeBatch(std::unique_lock<std::
   return batch;
 }
 
-double Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch) {
-  using Clock = BatchJob::Clock;
-  const auto start = Clock::now();
+double Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch, BatchJob::Clock::time_point* finished) {
+  const auto start = env_->Now();
   std::vector<torch::Tensor> inputs;
   inputs.reserve(batch.size());
   for (auto& j : batch) inputs.push_back(j->input);
@@ -235,7 +236,10 @@ double Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch) {
   } catch (...) {
     disp = InternalError("batching failed with an unknown exception");
   }
-  const double inference_seconds = SecondsBetween(start, Clock::now());
+  // The finish time is read before any result is delivered: whoever sees a result and then
+  // looks at the clock sees a time at or after it.
+  *finished = env_->Now();
+  const double inference_seconds = SecondsBetween(start, *finished);
   const int n = static_cast<int>(batch.size());
   if (metrics_) metrics_->BatchRan(n, inference_seconds);
   if (!disp.ok())

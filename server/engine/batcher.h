@@ -23,6 +23,10 @@
 //  - after Stop(), Submit answers UNAVAILABLE and jobs still queued are completed with
 //    UNAVAILABLE.
 //
+// Time: every deadline, the batching delay and the probe's quiet time are read from the
+// Env's clock and waited for with Env::WaitUntil (the real steady clock by default; tests
+// move a manual clock instead of sleeping).
+//
 // Thread-safety: Submit() and Stop() may be called from any thread. Ownership: jobs are
 // shared between the submitter (who waits on `result`) and the batcher.
 #pragma once
@@ -39,6 +43,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/io/env.h"
 #include "core/util/status.h"
 #include "server/engine/loaded_model.h"
 
@@ -78,7 +83,7 @@ struct BatchOutput {
 };
 
 struct BatchJob {
-  using Clock = std::chrono::steady_clock;
+  using Clock = Env::Clock;
   std::shared_ptr<const LoadedModel> model;  // the model `input` was preprocessed for
   torch::Tensor input;                       // (1, 3, H, W) float32 RGB [0, 1]
   Priority priority = Priority::kLive;
@@ -90,9 +95,10 @@ struct BatchJob {
 
 class Batcher {
  public:
-  // INVALID_ARGUMENT for non-positive sizes or thread counts. `metrics` may be null; it must
-  // outlive the batcher.
-  static StatusOr<std::unique_ptr<Batcher>> Create(const BatcherOptions& options, EngineMetrics* metrics);
+  // INVALID_ARGUMENT for non-positive sizes or thread counts. `metrics` may be null; it and
+  // `env` (the clock) must outlive the batcher.
+  static StatusOr<std::unique_ptr<Batcher>> Create(const BatcherOptions& options, EngineMetrics* metrics,
+                                                   Env* env = Env::Default());
   ~Batcher();  // Stop()s
 
   // Queues a job. RESOURCE_EXHAUSTED when its queue is full, UNAVAILABLE after Stop(),
@@ -106,19 +112,21 @@ class Batcher {
   const BatcherOptions& options() const { return options_; }
 
  private:
-  Batcher(BatcherOptions options, EngineMetrics* metrics);
+  Batcher(BatcherOptions options, EngineMetrics* metrics, Env* env);
   void Loop();
   // Whether a probe job may start now (REQUIRES: mu_ held); else when to look again.
   bool ProbeMayRun(BatchJob::Clock::time_point* retry_at) const;
   // Takes the next batch (REQUIRES: mu_ held, a queue non-empty). Expired and cancelled
   // jobs are completed and left out.
   std::vector<std::shared_ptr<BatchJob>> TakeBatch(std::unique_lock<std::mutex>& lock);
-  // Runs one batch; returns its forward time in seconds.
-  double Run(std::vector<std::shared_ptr<BatchJob>> batch);
+  // Runs one batch; returns its forward time in seconds and sets `finished` to the clock
+  // time its forward pass ended (read before any of its results is delivered).
+  double Run(std::vector<std::shared_ptr<BatchJob>> batch, BatchJob::Clock::time_point* finished);
   void PublishDepths();  // REQUIRES: mu_ held
 
   const BatcherOptions options_;
   EngineMetrics* const metrics_;
+  Env* const env_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<BatchJob>> live_, background_, probe_;  // guarded by mu_

@@ -60,8 +60,8 @@ bool ModelFileWatch::Poll() {
   return true;
 }
 
-ModelWatcher::ModelWatcher(ModelManager* models, double interval_seconds)
-    : watch_(models), interval_seconds_(interval_seconds) {
+ModelWatcher::ModelWatcher(ModelManager* models, double interval_seconds, Env* env)
+    : watch_(models, env), interval_seconds_(interval_seconds), env_(env) {
   thread_ = std::thread([this] { Loop(); });
 }
 
@@ -82,9 +82,10 @@ int ModelWatcher::attempts() const {
 }
 
 void ModelWatcher::Loop() {
-  const auto interval = std::chrono::duration<double>(interval_seconds_);
+  const auto interval =
+      std::chrono::duration_cast<Env::Clock::duration>(std::chrono::duration<double>(interval_seconds_));
   std::unique_lock<std::mutex> lock(mu_);
-  while (!cv_.wait_for(lock, interval, [&] { return stop_; })) {
+  while (!env_->WaitUntil(cv_, lock, env_->Now() + interval, [&] { return stop_; })) {
     lock.unlock();
     const bool attempted = watch_.Poll();
     lock.lock();

@@ -61,8 +61,9 @@ class ModelFileWatch {
 
 class ModelWatcher {
  public:
-  // Polls every `interval_seconds` (> 0) until Stop().
-  ModelWatcher(ModelManager* models, double interval_seconds);
+  // Polls every `interval_seconds` (> 0) of `env`'s clock until Stop(); `env` also serves
+  // the polls' stat calls.
+  ModelWatcher(ModelManager* models, double interval_seconds, Env* env = Env::Default());
   ~ModelWatcher();  // Stop()s
   void Stop();
 
@@ -74,6 +75,7 @@ class ModelWatcher {
 
   ModelFileWatch watch_;  // used by the polling thread only
   const double interval_seconds_;
+  Env* const env_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   bool stop_ = false;  // guarded by mu_

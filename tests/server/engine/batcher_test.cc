@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "server/metrics/metrics_reporter.h"
+#include "tests/core/io/manual_clock_env.h"
 #include "tests/server/engine/recording_metrics.h"
 #include "tests/server/server_test_util.h"
 
@@ -22,9 +23,9 @@ std::shared_ptr<BatchJob> Job(const std::shared_ptr<const LoadedModel>& m, Prior
 }
 
 struct Fixture {
-  explicit Fixture(BatcherOptions o = {}) {
+  explicit Fixture(BatcherOptions o = {}, Env* env = Env::Default()) {
     model->Hold();
-    batcher = Batcher::Create(o, &metrics).value();
+    batcher = Batcher::Create(o, &metrics, env).value();
   }
   // Engine tests see what the batcher reports through the interface it owns (a recording fake).
   explicit Fixture(BatcherOptions o, EngineMetrics* reporter) {
@@ -212,6 +213,105 @@ TEST(Batcher, ProbeFramesWaitUntilLiveTrafficIsQuiet) {
   EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1}));
   f.batcher->Stop();
   EXPECT_EQ(probe_done.get().status().code(), StatusCode::kUnavailable);
+}
+
+// The tests below run the batcher on a clock that moves only when the test says so: each
+// outcome is decided by clock time, never by how long the machine took.
+
+TEST(Batcher, DeadlinesAreReadOnTheEnvClock) {
+  scat::testing::ManualClockEnv clock;
+  Fixture f({}, &clock);
+  auto running = Job(f.loaded);
+  ASSERT_TRUE(f.batcher->Submit(running).ok());
+  f.model->WaitEntered(1);
+  auto soon = Job(f.loaded);
+  soon->deadline = clock.Now() + std::chrono::milliseconds(100);
+  soon->input.fill_(1);
+  auto later = Job(f.loaded);
+  later->deadline = clock.Now() + std::chrono::seconds(10);
+  later->input.fill_(2);
+  auto soon_done = soon->result.get_future();
+  auto later_done = later->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(soon).ok());
+  ASSERT_TRUE(f.batcher->Submit(later).ok());
+  clock.Advance(std::chrono::milliseconds(200));  // past the first deadline only
+  f.model->Release();
+  auto r = soon_done.get();
+  EXPECT_EQ(r.status().code(), StatusCode::kDeadlineExceeded);
+  EXPECT_EQ(r.status().message(), "deadline expired after 200.000000 ms in the queue, before inference");
+  ASSERT_TRUE(later_done.get().ok());
+  EXPECT_EQ(f.model->first_values(), (std::vector<float>{0, 2}));  // the expired frame never ran
+}
+
+TEST(Batcher, ACancellationCloseToTheDeadlineIsReportedAsTheDeadline) {
+  scat::testing::ManualClockEnv clock;
+  Fixture f({}, &clock);
+  auto running = Job(f.loaded);
+  ASSERT_TRUE(f.batcher->Submit(running).ok());
+  f.model->WaitEntered(1);
+  auto near = Job(f.loaded);  // the client's deadline passed first; its cancel arrived before ours
+  near->deadline = clock.Now() + std::chrono::milliseconds(200);
+  near->is_cancelled = [] { return true; };
+  auto far = Job(f.loaded);
+  far->deadline = clock.Now() + std::chrono::seconds(5);
+  far->is_cancelled = [] { return true; };
+  auto near_done = near->result.get_future();
+  auto far_done = far->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(near).ok());
+  ASSERT_TRUE(f.batcher->Submit(far).ok());
+  f.model->Release();
+  EXPECT_EQ(near_done.get().status().code(), StatusCode::kDeadlineExceeded);
+  EXPECT_EQ(far_done.get().status().code(), StatusCode::kCancelled);
+  EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1}));
+}
+
+TEST(Batcher, TheBatchingDelayRunsOnTheClock) {
+  scat::testing::ManualClockEnv clock;
+  BatcherOptions o;
+  o.max_batch_size = 4;
+  o.max_queue_delay_us = 1000 * 1000;
+  Fixture f(o, &clock);
+  f.model->Release();
+  std::vector<std::shared_ptr<BatchJob>> jobs;
+  std::vector<std::future<StatusOr<BatchOutput>>> done;
+  for (int i = 0; i < 3; ++i) {
+    jobs.push_back(Job(f.loaded));
+    done.push_back(jobs.back()->result.get_future());
+    ASSERT_TRUE(f.batcher->Submit(jobs.back()).ok());
+  }
+  // Three of four frames and no clock time passed: the batch waits to fill.
+  EXPECT_EQ(f.batcher->queue_depth(Priority::kLive), 3);
+  EXPECT_TRUE(f.model->batch_sizes().empty());
+  clock.Advance(std::chrono::seconds(1));  // the oldest frame has waited the delay
+  for (auto& d : done) {
+    auto r = d.get();
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(r->batch_size, 3);
+    EXPECT_DOUBLE_EQ(r->queue_seconds, 1.0);
+  }
+  EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{3}));
+}
+
+TEST(Batcher, AProbeFrameRunsOnceLiveTrafficHasBeenQuietForTheIdleTime) {
+  scat::testing::ManualClockEnv clock;
+  BatcherOptions o;
+  o.probe_idle_us = 1000 * 1000;
+  Fixture f(o, &clock);
+  auto live = Job(f.loaded);
+  auto live_done = live->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(live).ok());
+  f.model->WaitEntered(1);
+  auto probe = Job(f.loaded, Priority::kProbe);
+  probe->input.fill_(3);
+  auto probe_done = probe->result.get_future();
+  ASSERT_TRUE(f.batcher->Submit(probe).ok());
+  f.model->Release();
+  ASSERT_TRUE(live_done.get().ok());
+  EXPECT_EQ(f.batcher->queue_depth(Priority::kProbe), 1);  // no clock time since the live frame
+  clock.Advance(std::chrono::seconds(1));
+  auto r = probe_done.get();
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(f.model->first_values(), (std::vector<float>{0, 3}));
 }
 
 TEST(Batcher, StopAnswersQueuedFramesWithUnavailable) {
