@@ -158,6 +158,13 @@ Status LoadConfigFile(TrainConfig* config, const std::string& path) {
   return Status::Ok();
 }
 
+StatusOr<Precision> TrainingPrecision(const TrainConfig& c) {
+  if (c.precision == "bf16" && c.device.rfind("cuda", 0) == 0) return Precision::kBFloat16;
+  auto p = ParsePrecision(c.precision);
+  if (!p.ok()) return Status(p.status().code(), "train.precision: " + p.status().message());
+  return *p;
+}
+
 Status ValidateConfig(const TrainConfig& c) {
   auto bad = [](const std::string& m) { return InvalidArgumentError(m); };
   if (c.dist_timeout_seconds < 1) return bad("dist.timeout_seconds must be at least 1");
@@ -167,11 +174,7 @@ Status ValidateConfig(const TrainConfig& c) {
     return bad("model.width and model.height must be multiples of 32, at least 64 (got " + std::to_string(c.width) + "x" +
                std::to_string(c.height) + ")");
   }
-  if (auto p = ParsePrecision(c.precision); !p.ok()) {
-    // A CUDA device has its own bfloat16; the CPU check applies to CPU training only.
-    const bool cuda_bf16 = c.precision == "bf16" && c.device.rfind("cuda", 0) == 0;
-    if (!cuda_bf16) return Status(p.status().code(), "train.precision: " + p.status().message());
-  }
+  if (auto p = TrainingPrecision(c); !p.ok()) return p.status();
   if (c.num_layers != 18 && c.num_layers != 34 && c.num_layers != 50) return bad("model.num_layers must be 18, 34 or 50");
   if (c.kappa_form != "constant" && c.kappa_form != "per_level") return bad("model.kappa_form must be constant or per_level");
   if (!(c.kappa > 0)) return bad("model.kappa must be positive");

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/model/precision.h"
 #include "core/util/option_table.h"
 #include "core/util/status.h"
 
@@ -145,6 +146,11 @@ Status LoadConfigYaml(TrainConfig* config, const std::string& yaml_text);
 
 // Checks combinations (sizes multiples of 32, positive counts, known enum values).
 Status ValidateConfig(const TrainConfig& config);
+
+// The arithmetic train.precision asks for on train.device: bf16 on a CUDA device as asked
+// (CUDA has its own bfloat16); otherwise ParsePrecision's answer for this CPU, its errors
+// prefixed with the key.
+StatusOr<Precision> TrainingPrecision(const TrainConfig& config);
 
 // Flat {key: value} JSON of every option, and back (unknown keys rejected).
 nlohmann::json ConfigToJson(const TrainConfig& config);

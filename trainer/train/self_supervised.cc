@@ -10,9 +10,8 @@ namespace scat::train {
 NetworkCompute NetworkComputeOf(const TrainConfig& config) {
   NetworkCompute c;
   c.format = config.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
-  // Validated before (ValidateConfig); bf16 on a CUDA device is not subject to the CPU check.
-  auto parsed = ParsePrecision(config.precision);
-  c.precision = config.precision == "bf16" ? Precision::kBFloat16 : parsed.ok() ? *parsed : Precision::kFloat32;
+  auto precision = TrainingPrecision(config);  // validated before (ValidateConfig)
+  c.precision = precision.ok() ? *precision : Precision::kFloat32;
   c.device = torch::Device(config.device);
   return c;
 }

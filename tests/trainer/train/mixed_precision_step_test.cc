@@ -164,5 +164,23 @@ TEST(MixedPrecisionConfigTest, UnknownPrecisionIsRefusedWithItsKey) {
   EXPECT_EQ(NetworkComputeOf(c).precision, CpuHasNativeBf16() ? Precision::kBFloat16 : Precision::kFloat32);
 }
 
+// bf16 on a CUDA device is what was asked whatever this CPU has; on the CPU it is checked.
+TEST(MixedPrecisionConfigTest, Bf16OnCudaSkipsTheCpuCheckAndBothCallersAgree) {
+  TrainConfig c;
+  c.precision = "bf16";
+  c.device = "cuda:0";
+  ASSERT_TRUE(TrainingPrecision(c).ok());
+  EXPECT_EQ(*TrainingPrecision(c), Precision::kBFloat16);
+  EXPECT_TRUE(ValidateConfig(c).ok());
+  EXPECT_EQ(NetworkComputeOf(c).precision, Precision::kBFloat16);
+  c.device = "cpu";
+  if (CpuHasNativeBf16()) {
+    EXPECT_EQ(*TrainingPrecision(c), Precision::kBFloat16);
+  } else {
+    EXPECT_EQ(TrainingPrecision(c).status().code(), StatusCode::kFailedPrecondition);
+    EXPECT_EQ(ValidateConfig(c).code(), StatusCode::kFailedPrecondition);
+  }
+}
+
 }  // namespace
 }  // namespace scat::train
