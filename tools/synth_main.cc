@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/synth/dataset_writer.h"
+#include "core/synth/photo_texture.h"
 #include "core/util/allocator.h"
 
 using namespace scat;
@@ -54,9 +55,37 @@ int main(int argc, char** argv) {
   float traffic = -1;
   auto* traffic_opt = app.add_option("--traffic", traffic,
                                      "moving-traffic multiplier (0 = static world; default 0 for street, 1 for road)");
+  std::string photo_dir;
+  float photo_prob = 0.5f;
+  synth::PhotoTextureOptions photo_options;
+  app.add_option("--photo-textures", photo_dir,
+                 "folder of real photographs (.png/.jpg, searched recursively): each drive's materials are swapped "
+                 "at random for tiles cropped from them (domain randomisation; never use the frames you evaluate on)");
+  app.add_option("--photo-texture-prob", photo_prob, "probability per material and drive of a photo tile")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1.0f));
+  app.add_option("--photo-crops", photo_options.crops_per_image, "tiles cropped from each photograph")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
   if (preset == "road") s = synth::RoadPreset(s);
   if (traffic_opt->count() > 0) s.traffic = traffic;
+  if (!photo_dir.empty()) {
+    auto paths = synth::ListPhotos(photo_dir);
+    if (!paths.ok()) {
+      spdlog::error("{}", paths.status().ToString());
+      return 2;
+    }
+    auto tiles = synth::MakePhotoTextures(*paths, photo_options, static_cast<uint32_t>(o.seed));
+    if (!tiles.ok()) {
+      spdlog::error("{}", tiles.status().ToString());
+      return 2;
+    }
+    spdlog::info("{} photo tiles from {} photographs under {}", tiles->size(),
+                 std::min<size_t>(paths->size(), photo_options.max_images), photo_dir);
+    s.photo_textures = std::make_shared<const std::vector<synth::Texture>>(std::move(*tiles));
+    s.photo_texture_prob = photo_prob;
+  }
 
   auto r = synth::WriteTinyCity(o);
   if (!r.ok()) {

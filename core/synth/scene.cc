@@ -391,6 +391,10 @@ Status ValidateSceneOptions(const SceneOptions& o) {
     return InvalidArgumentError("camera_height_jitter must be >= 0 and keep the camera above 0.3 m");
   if (o.max_pitch_deg < 0 || o.max_pitch_deg > 10) return InvalidArgumentError("max_pitch_deg must be 0..10");
   if (o.max_roll_deg < 0 || o.max_roll_deg > 10) return InvalidArgumentError("max_roll_deg must be 0..10");
+  if (!(o.photo_texture_prob >= 0 && o.photo_texture_prob <= 1))
+    return InvalidArgumentError("photo_texture_prob must be 0..1");
+  if (o.photo_texture_prob > 0 && (!o.photo_textures || o.photo_textures->empty()))
+    return InvalidArgumentError("photo_texture_prob > 0 needs photo textures");
   return Status::Ok();
 }
 
@@ -435,6 +439,20 @@ StatusOr<Scene> GenerateScene(const SceneOptions& options, uint64_t seed) {
   s.asphalt_gain = U(rng, 0.8f, 1.3f);
   s.paving_tint = Jitter(rng, V(1, 1, 1), 0.08f);
   s.tex_offset = U(rng, 0, 100);
+  if (options.photo_texture_prob > 0) {
+    // Its own generator: every other draw of the drive stays what it is without photos.
+    Rng photo(seed * 0xd1342543de82ef95ULL + 0x5eed5ULL);
+    const auto& tiles = *options.photo_textures;
+    auto swap = [&](const Texture** material) {
+      if (photo.Chance(options.photo_texture_prob)) *material = &tiles[photo.Int(0, static_cast<int>(tiles.size()) - 1)];
+    };
+    swap(&s.asphalt);
+    swap(&s.paving);
+    swap(&s.brick);
+    swap(&s.plaster);
+    swap(&s.foliage);
+    swap(&s.vehicle_photo);
+  }
   for (int side = 0; side < 2; ++side)
     if (s.open[side]) AddOpenSide(extra, side, &s);
   s.grass_tint_mix = U(extra, 0.0f, 1.0f);

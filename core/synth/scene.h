@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/kitti/calib.h"
@@ -81,6 +82,13 @@ struct SceneOptions {
   // Per-drive camera appearance: white balance, exposure, contrast, vignetting, sensor
   // noise and lens blur. Default: false.
   bool randomize_appearance = false;
+  // Photo textures (core/synth/photo_texture.h): tiles made from real photographs. Each of a
+  // drive's materials (asphalt, paving and kerbs, brick, plaster, foliage and grass, vehicle
+  // paint and cargo) is swapped for a random tile with this probability, drawn per drive
+  // from its own generator, so geometry, depth and poses are those of the same seed without
+  // photo textures. Default: no tiles, probability 0 (not in RoadPreset).
+  std::shared_ptr<const std::vector<Texture>> photo_textures;
+  float photo_texture_prob = 0.0f;
 };
 
 // The options with every road-variety knob on (multi-lane roads, traffic, open roadsides,
@@ -185,6 +193,8 @@ struct Scene {
   // gain, tint and offset.
   const Texture *asphalt = nullptr, *paving = nullptr, *brick = nullptr, *plaster = nullptr, *foliage = nullptr,
                 *clouds = nullptr;
+  // A photo tile for vehicle bodies and cargo boxes (photo_texture_prob), or null: paint.
+  const Texture* vehicle_photo = nullptr;
   float asphalt_gain = 1, tex_offset = 0;
   Vec3 paving_tint = V(1, 1, 1);
 

@@ -138,10 +138,17 @@ Mat Facade(const Scene& s, const Building& b, Vec3 p, Vec3 dn, Vec3 n, float fp)
   return m;
 }
 
-Mat Car(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn) {
+// A vehicle's paint: its colour with flakes, or (photo textures) a photo tile placed at an
+// offset of its own, mixed with a little of its colour.
+Vec3 VehiclePhoto(const Scene& s, const Object& ob, Vec3 p, float fp) {
+  const float du = static_cast<float>(ob.seed % 97u) * 0.53f, dv = static_cast<float>(ob.seed % 89u) * 0.29f;
+  return s.vehicle_photo->Sample(p.x + p.z + du, p.y + dv, fp) * 0.8f + ob.color * 0.2f;
+}
+
+Mat Car(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn, float fp) {
   Mat m;
   const float flake = 0.92f + 0.16f * Rand2(static_cast<int>(p.x * 300 + p.y * 170), static_cast<int>(p.z * 300), ob.seed);
-  const Vec3 paint = ob.color * flake;
+  const Vec3 paint = s.vehicle_photo ? VehiclePhoto(s, ob, p, fp) : ob.color * flake;
   if (h.surface == Surface::kWheel) {
     const float wz = ob.center.z + (p.z < ob.center.z ? -0.34f : 0.34f) * ob.length;
     const float r = std::hypot(p.y - 0.32f, p.z - wz);
@@ -197,7 +204,7 @@ Mat Glass(const Scene& s, Vec3 dn, Vec3 n) {
 }
 
 // Trucks (cab, cargo box, chassis) and buses (window band, light roof).
-Mat LargeVehicle(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn) {
+Mat LargeVehicle(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn, float fp) {
   Mat m;
   const bool truck = ob.kind == ObjectKind::kTruck;
   if (h.surface == Surface::kWheel) {
@@ -212,7 +219,8 @@ Mat LargeVehicle(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn
   const float edge = std::fabs(p.x - ob.center.x) - (ob.width * 0.5f - 0.3f);  // > 0 near the sides
   if (h.surface == Surface::kCargo) {
     const float rib = std::fabs(p.z * 1.6f - std::round(p.z * 1.6f)) < 0.06f ? 0.8f : 1.0f;
-    m.albedo = ob.color2 * rib * (0.9f + 0.15f * ValueNoise(p.z * 3, p.y * 3, ob.seed));
+    m.albedo = s.vehicle_photo ? VehiclePhoto(s, ob, p, fp) * rib
+                               : ob.color2 * rib * (0.9f + 0.15f * ValueNoise(p.z * 3, p.y * 3, ob.seed));
     if (faces_rear && p.y < 1.35f && edge > 0) m.albedo = V(0.6f, 0.04f, 0.03f);  // rear lights
     m.spec = 0.3f;
     return m;
@@ -234,7 +242,8 @@ Mat LargeVehicle(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn
       return m;
     }
   }
-  m.albedo = ob.color * (0.92f + 0.16f * ValueNoise(p.x * 20 + p.z * 20, p.y * 20, ob.seed));
+  m.albedo = s.vehicle_photo ? VehiclePhoto(s, ob, p, fp)
+                             : ob.color * (0.92f + 0.16f * ValueNoise(p.x * 20 + p.z * 20, p.y * 20, ob.seed));
   m.spec = 1.0f;
   m.shine = 7;
   m.reflect = 0.04f;
@@ -285,7 +294,7 @@ Vec3 ShadeHit(const Scene& s, const Hit& h, Vec3 p, Vec3 dn, float fp, float sun
     case Surface::kWheel:
     case Surface::kCargo: {
       const Object& ob = s.objects[h.index];
-      m = ob.kind == ObjectKind::kCar ? Car(s, ob, h, p, dn) : LargeVehicle(s, ob, h, p, dn);
+      m = ob.kind == ObjectKind::kCar ? Car(s, ob, h, p, dn, fp) : LargeVehicle(s, ob, h, p, dn, fp);
       break;
     }
     case Surface::kGrass: {
