@@ -153,8 +153,8 @@ Status WriteCheckpoint(const std::string& path, const Checkpoint& ckpt, Env* env
   return WriteFileAtomic(path, bytes, env);
 }
 
-StatusOr<Checkpoint> ReadCheckpoint(const std::string& path) {
-  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path));
+StatusOr<Checkpoint> ReadCheckpoint(const std::string& path, Env* env) {
+  ASSIGN_OR_RETURN(std::string bytes, ReadFile(path, env));
   auto c = DecodeCheckpoint(bytes);
   if (!c.ok()) return c.status().WithContext(path);
   return c;

@@ -41,7 +41,8 @@ StatusOr<Checkpoint> DecodeCheckpoint(const std::string& bytes);
 
 // Atomic (WriteFileAtomic): on any failure the file at `path` stays as it was.
 Status WriteCheckpoint(const std::string& path, const Checkpoint& ckpt, Env* env = Env::Default());
-StatusOr<Checkpoint> ReadCheckpoint(const std::string& path);
+// Read through `env` (tests: a file that vanishes or changes while it is read).
+StatusOr<Checkpoint> ReadCheckpoint(const std::string& path, Env* env = Env::Default());
 
 // Metadata alone (still verifies the checksum).
 StatusOr<CheckpointMetadata> ReadCheckpointMetadata(const std::string& path);

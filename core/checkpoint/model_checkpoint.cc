@@ -32,8 +32,8 @@ StatusOr<ModelBundle> ModelFromCheckpoint(const Checkpoint& ckpt, const torch::D
   return b;
 }
 
-StatusOr<ModelBundle> LoadModel(const std::string& path, const torch::Device& device) {
-  ASSIGN_OR_RETURN(Checkpoint ckpt, ReadCheckpoint(path));
+StatusOr<ModelBundle> LoadModel(const std::string& path, const torch::Device& device, Env* env) {
+  ASSIGN_OR_RETURN(Checkpoint ckpt, ReadCheckpoint(path, env));
   auto b = ModelFromCheckpoint(ckpt, device);
   if (!b.ok()) return b.status().WithContext(path);
   return b;

@@ -22,7 +22,7 @@ struct ModelBundle {
 // Builds the networks the metadata declares and loads their weights strictly, on `device`,
 // in eval mode. Errors as ReadCheckpoint and LoadState.
 StatusOr<ModelBundle> ModelFromCheckpoint(const Checkpoint& ckpt, const torch::Device& device);
-StatusOr<ModelBundle> LoadModel(const std::string& path, const torch::Device& device);
+StatusOr<ModelBundle> LoadModel(const std::string& path, const torch::Device& device, Env* env = Env::Default());
 
 // metadata.architecture must equal depth->arch(); has_pose is set from `pose`.
 Checkpoint CheckpointFromModel(CheckpointMetadata metadata, const DepthNet& depth, const PoseNet& pose);

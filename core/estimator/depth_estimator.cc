@@ -37,6 +37,7 @@ DepthEstimator::DepthEstimator(std::shared_ptr<const DepthModel> model, DepthEst
 StatusOr<std::unique_ptr<DepthEstimator>> DepthEstimator::Create(const std::string& checkpoint_path,
                                                                  const DepthEstimatorOptions& options) {
   // The options are checked before the file is read.
+  if (options.env == nullptr) return InvalidArgumentError("DepthEstimatorOptions.env must not be null");
   ASSIGN_OR_RETURN(torch::Device device, ParseDevice(options.device));
   ASSIGN_OR_RETURN(const Precision precision, ParsePrecision(options.precision));
   TorchDepthModelOptions mo;
@@ -45,7 +46,7 @@ StatusOr<std::unique_ptr<DepthEstimator>> DepthEstimator::Create(const std::stri
     return InvalidArgumentError("precision bf16 runs on the CPU fast path only (fast_path on, device cpu)");
   }
   mo.precision = precision;
-  ASSIGN_OR_RETURN(ModelBundle bundle, LoadModel(checkpoint_path, device));
+  ASSIGN_OR_RETURN(ModelBundle bundle, LoadModel(checkpoint_path, device, options.env));
   std::shared_ptr<const DepthModel> model = MakeTorchDepthModel(std::move(bundle), device, mo);
   return Create(std::move(model), options);
 }

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/estimator/depth_model.h"
+#include "core/io/env.h"
 #include "core/util/status.h"
 
 namespace scat {
@@ -46,6 +47,9 @@ struct DepthEstimatorOptions {
   // Network input size; 0 takes the checkpoint's (the size it was trained at). Default: 0.
   int input_width = 0;
   int input_height = 0;
+  // What the checkpoint is read through (never null). Default: Env::Default(), the real
+  // file system.
+  Env* env = Env::Default();
 };
 
 struct DepthResult {

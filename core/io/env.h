@@ -4,7 +4,8 @@
 // the disk or fail the rename, and check that nothing already written is damaged.
 //
 // Who uses it: WriteFileAtomic (core/io/file.h) and through it every checkpoint, config and
-// result the project writes; ReadFile; the server's model watcher (Stat, and its polling
+// result the project writes; ReadFile, and through it ReadCheckpoint, LoadModel and
+// DepthEstimator::Create (DepthEstimatorOptions.env: the server's model loads); the server's model watcher (Stat, and its polling
 // interval through WaitUntil); the batcher (server/engine/batcher.h): frame deadlines, the
 // batching delay and the probe's quiet time read Now() and wait with WaitUntil, so a test
 // clock (tests/core/io/manual_clock_env.h) decides them without sleeping.
