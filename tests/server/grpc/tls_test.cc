@@ -1,9 +1,15 @@
 // TLS and mutual TLS with a CA and certificates made at test time by the `openssl` command:
 // a TLS client is served, a plaintext client is refused; with a required client
 // certificate, a client without one (or with one from another CA) is refused; scat-client and
-// the Python client speak TLS with their --tls-* flags; bad TLS options are refused.
+// the Python client speak TLS with their --tls-* flags; no private key reaches a log; bad TLS
+// options are refused.
+#include <fcntl.h>
+#include <grpc/support/log.h>
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -129,6 +135,59 @@ TEST_F(TlsTest, MutualTlsRefusesClientsWithoutAValidCertificate) {
   grpc::Status s = Call(Tls("client"));
   EXPECT_TRUE(s.ok()) << s.error_message();
   EXPECT_EQ(MetricValue(server_->metrics().Text(), "scat_requests_total{code=\"OK\",method=\"Estimate\"}"), 1);
+}
+
+// No private key (the server's, a client's, a stranger's) reaches a log at any level: the
+// server's own log at trace level and everything written to stderr (gRPC's log at debug
+// verbosity among it) while the server starts, serves and refuses clients, and stops.
+TEST_F(TlsTest, NoPrivateKeyIsLoggedAtAnyLevel) {
+  std::ostringstream captured;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(captured);
+  auto logger = spdlog::default_logger();
+  const auto level = logger->level();
+  logger->sinks().push_back(sink);
+  logger->set_level(spdlog::level::trace);
+  const fs::path err_path = fs::path(tmp_.path()) / "stderr.txt";
+  std::fflush(stderr);
+  const int saved_err = ::dup(2);
+  const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  ASSERT_GE(err_fd, 0);
+  ::dup2(err_fd, 2);
+  gpr_set_log_verbosity(GPR_LOG_SEVERITY_DEBUG);
+  Start(true);
+  const grpc::Status good = Call(Tls("client"));
+  const grpc::Status stranger = Call(Tls("stranger"));
+  const grpc::Status none = Call(Tls());
+  const grpc::Status plain = Call(grpc::InsecureChannelCredentials());
+  server_->Shutdown();
+  server_.reset();
+  gpr_set_log_verbosity(GPR_LOG_SEVERITY_ERROR);
+  std::fflush(stderr);
+  ::dup2(saved_err, 2);
+  ::close(saved_err);
+  ::close(err_fd);
+  logger->flush();
+  logger->sinks().pop_back();
+  logger->set_level(level);
+  EXPECT_TRUE(good.ok()) << good.error_message();
+  EXPECT_EQ(stranger.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(none.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(plain.error_code(), grpc::StatusCode::UNAVAILABLE);
+  const std::string text = captured.str() + Read(err_path);
+  EXPECT_NE(captured.str().find("event="), std::string::npos);  // the server did log
+  std::printf("captured: %zu bytes of server log, %zu of stderr\n", captured.str().size(), Read(err_path).size());
+  EXPECT_EQ(text.find("PRIVATE KEY"), std::string::npos) << text;
+  // Every base64 line of every private key, and every 24-character piece of it.
+  int pieces = 0;
+  for (const std::string key : {"server.key", "client.key", "stranger.key", "ca.key"}) {
+    std::istringstream pem(pki_->Pem(key));
+    for (std::string line; std::getline(pem, line);) {
+      if (line.empty() || line.rfind("-----", 0) == 0) continue;
+      for (size_t at = 0; at + 24 <= line.size(); at += 12, ++pieces)
+        EXPECT_EQ(text.find(line.substr(at, 24)), std::string::npos) << key << " piece logged";
+    }
+  }
+  EXPECT_GT(pieces, 20);
 }
 
 TEST_F(TlsTest, ClientsSpeakMutualTlsWithTheirFlags) {
