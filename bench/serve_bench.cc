@@ -11,6 +11,9 @@
 //      and RESOURCE_EXHAUSTED, the live queue's largest depth, and this process's RSS each
 //      second (server and client share the process; the client's part is small and
 //      constant): the largest RSS of the last half against that of the first quarter.
+//   3b. soak (--soak-seconds, default 0 = skipped): closed loop at concurrency 16 (at
+//      capacity) for that long, RSS sampled each second: errors (the goal is none) and the
+//      same RSS ratio as the overload's.
 //   4. live probe: latency with the probe off and on (alternating, --repeat times), closed
 //      loop at concurrency 1 and open loop at --paced-load x capacity (periodic frames, like
 //      a camera), p50 / p99 and the probe frames that ran in each window. These phases use
@@ -19,7 +22,7 @@
 //
 //   bench-serve [--model M.ckpt] [--seconds 20] [--overload-seconds 120] [--quick]
 //               [--torch-threads 0] [--probe-interval 2] [--paced-load 0.3] [--repeat 2]
-//               [--max-batch-size 0]
+//               [--max-batch-size 0] [--soak-seconds 0]
 //
 // Without --model an untrained DepthNet-R18 at 640x192 is made (weights do not change speed).
 #include <grpcpp/grpcpp.h>
@@ -180,6 +183,13 @@ Load ClosedLoop(pb::DepthService::Stub& stub, const pb::EstimateRequest& req, in
   return all;
 }
 
+// The first seconds of a load phase fill the queue and the allocator's pools: growth is the
+// last half's largest RSS sample against the first quarter's. Returns {first, last}.
+std::pair<double, double> RssGrowth(const std::vector<double>& rss) {
+  const size_t quarter = std::max<size_t>(1, rss.size() / 4), half = rss.size() / 2;
+  return {*std::max_element(rss.begin(), rss.begin() + quarter), *std::max_element(rss.begin() + half, rss.end())};
+}
+
 // Open loop: one call every 1/rate s whatever the answers; `tick` runs once a second.
 Load OpenLoop(pb::DepthService::Stub& stub, const pb::EstimateRequest& req, double rate, double seconds,
               const std::function<void()>& tick = {}) {
@@ -281,12 +291,13 @@ int main(int argc, char** argv) {
   std::printf("%s\n", scat::ConfigureAllocator().c_str());
   CLI::App app{"bench-serve: scat-serve end to end vs the in-process forward time"};
   std::string model;
-  double seconds = 20, overload_seconds = 120, probe_interval = 2, paced_load = 0.3;
+  double seconds = 20, overload_seconds = 120, probe_interval = 2, paced_load = 0.3, soak_seconds = 0;
   int torch_threads = 0, repeat = 2;
   bool quick = false;
   app.add_option("--model", model, "checkpoint (default: an untrained R18 at 640x192)");
   app.add_option("--seconds", seconds, "length of each latency phase")->capture_default_str();
   app.add_option("--overload-seconds", overload_seconds, "length of the 4x overload")->capture_default_str();
+  app.add_option("--soak-seconds", soak_seconds, "length of the soak at capacity (0: no soak)")->capture_default_str();
   app.add_flag("--quick", quick, "short phases: --seconds 8 --overload-seconds 20");
   app.add_option("--torch-threads", torch_threads, "LibTorch threads (0 = every core)")->capture_default_str();
   app.add_option("--probe-interval", probe_interval, "probe interval in the probe phases, s")->capture_default_str();
@@ -366,17 +377,35 @@ int main(int argc, char** argv) {
   });
   rss.push_back(RssMiB());
   PrintLoad("overload 4x capacity", over);
-  // The first seconds fill the queue and the allocator's pools: growth is the last half's
-  // largest RSS against the first quarter's.
-  const size_t quarter = std::max<size_t>(1, rss.size() / 4), half = rss.size() / 2;
-  const double rss_first = *std::max_element(rss.begin(), rss.begin() + quarter);
-  const double rss_last = *std::max_element(rss.begin() + half, rss.end());
+  const auto [rss_first, rss_last] = RssGrowth(rss);
   std::printf("overload: %.1f s at %.2f frames/s offered; rejected %.1f%%; live queue max %d (limit %d)\n",
               over.seconds, 4 * capacity, 100.0 * over.rejected / std::max(1, over.ok + over.rejected + over.other),
               max_queue, server->options().batching.max_queue_size);
   std::printf("RSS MiB (%zu samples): before %.1f, first-quarter max %.1f, last-half max %.1f, end %.1f\n",
               rss.size(), rss.front(), rss_first, rss_last, rss.back());
   std::printf("RATIO RSS last-half max / first-quarter max = %.3f (target <= 1.10)\n", rss_last / rss_first);
+
+  if (soak_seconds > 0) {
+    std::vector<double> soak_rss{RssMiB()};
+    std::atomic<bool> done{false};
+    std::thread sampler([&] {
+      while (!done) {
+        for (int i = 0; i < 10 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        soak_rss.push_back(RssMiB());
+      }
+    });
+    const Load soak = ClosedLoop(*stub, req, 16, soak_seconds);
+    done = true;
+    sampler.join();
+    PrintLoad("soak c=16", soak);
+    const auto [soak_first, soak_last] = RssGrowth(soak_rss);
+    std::printf("soak: %.0f s, %d OK, %d rejected, %d other errors%s%s\n", soak.seconds, soak.ok, soak.rejected,
+                soak.other, soak.other ? "; first: " : "", soak.first_error.c_str());
+    std::printf("RSS MiB (%zu samples): start %.1f, first-quarter max %.1f, last-half max %.1f, end %.1f\n",
+                soak_rss.size(), soak_rss.front(), soak_first, soak_last, soak_rss.back());
+    std::printf("RATIO soak RSS last-half max / first-quarter max = %.3f (target <= 1.10); errors %d (target 0)\n",
+                soak_last / soak_first, soak.rejected + soak.other);
+  }
   server->Shutdown();
   server.reset();
 
