@@ -19,6 +19,7 @@
 #   SEEDS="1 2 3" scripts/experiments/noise_transfer.sh
 #   SEEDS="1 2 3 4" REFIT="start noise_s1 noise_s2" scripts/experiments/noise_transfer.sh
 #   SEEDS="1 2" ARMS="control noise noise_bf16" SOUPS= scripts/experiments/noise_transfer.sh
+#   SEEDS="1 2" ARMS="noise noise_photo" SOUPS= PHOTOS=out/photo_textures/photos scripts/experiments/noise_transfer.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -59,6 +60,16 @@ if [ ! -f "$DATA/splits/train_files.txt" ]; then
   "$BIN/scat-synth" --output "$DATA" --sequences 300 --frames 5 --width "$W" --height "$H" --seed 2026 --preset road \
     --no-stereo --test-fraction 0.1 --val-fraction 0.05
 fi
+# The same drives with photo materials (scat-synth --photo-textures, probability 0.5): the
+# data of the noise_photo arm. PHOTOS: a folder of photographs that are not the clip
+# (photo_textures.sh extracts the Udacity dashcam frames to out/photo_textures/photos).
+PHOTO_DATA="$OUT/tinycity_photo"
+if [[ " $ARMS " == *" noise_photo "* ]] && [ ! -f "$PHOTO_DATA/splits/train_files.txt" ]; then
+  [ -d "${PHOTOS:-}" ] || { echo "the noise_photo arm needs PHOTOS=<folder of photographs>" >&2; exit 2; }
+  "$BIN/scat-synth" --output "$PHOTO_DATA" --sequences 300 --frames 5 --width "$W" --height "$H" --seed 2026 --preset road \
+    --no-stereo --test-fraction 0.1 --val-fraction 0.05 --photo-textures "$PHOTOS" --photo-texture-prob 0.5
+fi
+data_of() { if [ "$1" = noise_photo ]; then echo "$PHOTO_DATA"; else echo "$DATA"; fi; }
 TEST_SPLIT="$OUT/test_subset.txt"
 head -n 100 "$DATA/splits/test_files.txt" > "$TEST_SPLIT"
 CLIP_SPLIT="$OUT/clip_eval.txt"
@@ -74,6 +85,9 @@ arm() {
     # The noise arm in mixed precision (train.precision=bf16): does bfloat16 training change
     # what the recipe produces? Same seeds as the noise arm's fp32 runs.
     noise_bf16) echo "--set augment.noise_prob=0.5 --set augment.noise_std_max=0.44 --set train.precision=bf16" ;;
+    # The noise arm on the same drives with photo materials (photo_textures.md): does taking
+    # TinyCity's own textures away carry depth better to real frames?
+    noise_photo) echo "--set augment.noise_prob=0.5 --set augment.noise_std_max=0.44" ;;
     *) echo "unknown arm $1" >&2; exit 2 ;;
   esac
 }
@@ -144,7 +158,7 @@ for seed in $SEEDS; do
         "$BIN/scat-train" --resume --output "$run"
       else
         # shellcheck disable=SC2046,SC2086
-        "$BIN/scat-train" --data "$DATA" --output "$run" --set model.width="$W" --set model.height="$H" \
+        "$BIN/scat-train" --data "$(data_of "$a")" --output "$run" --set model.width="$W" --set model.height="$H" \
           --set train.batch_size="$BATCH" --set train.seed="$seed" --set train.epochs=1000 --set train.max_steps="$STEPS" \
           --set train.mode=supervised --set model.init_checkpoint="$START" --set train.learning_rate="$LR" \
           --set train.scheduler_step_epochs=100000 --set data.val_max_images=40 --set output.log_every_steps=20 \
@@ -207,6 +221,10 @@ lines = ["# Strong input noise and the sim-to-real gap: the default of 2026-12-1
          f"Budget: `{budget}`. Real KITTI clip frames 0–14 (Velodyne, never trained on), median-scaled unless "
          "said; TinyCity road test: 100 images of its test drives. Mean ± sample sd over seeds (each seed in brackets).", "",
          "| run | seeds | " + " | ".join(c[0] for c in cols) + " |", "|---|---|" + "---|" * len(cols)]
+# Every arm that has runs, whichever ARMS this invocation ran.
+arms = [a for a in ["control", "noise", "noise_bf16", "noise_photo"] + arms
+        if any(k.startswith(a + "_s") for k in runs)]
+arms = list(dict.fromkeys(arms))
 groups = [("start (the default of 2026-12-18)", ["start"])] + [(a, sorted(k for k in runs if k.startswith(a + "_s"))) for a in arms]
 groups += [(f"uniform weight soup of {a} seeds {k[len('soup_' + a) + 1:].replace('-', ', ')}", [k])
            for a in arms for k in sorted(runs) if k.startswith("soup_" + a + "_")]
