@@ -28,6 +28,7 @@
 #   STAGE1_MIN=60 scripts/train-default.sh
 #   OUT=out/default_noise NOISE_PROB=0.5 NOISE_STD=0.44 NO_SHIP=1 scripts/train-default.sh   # an experiment
 #   CANDIDATE=out/noise_transfer/eval/soup_noise.ckpt FIT_SCALE=1 scripts/train-default.sh      # the 2026-12-24 default
+#   PHOTOS=udacity STAGE1_STEPS=5000 STAGE1_PICK=last FIT_SCALE=1 scripts/train-default.sh     # photo materials
 # A finished stage leaves a `done` file in its run folder and is not run again; an
 # interrupted stage 1 is resumed.
 set -euo pipefail
@@ -56,13 +57,24 @@ CANDIDATE=${CANDIDATE:-}
 # FIT_SCALE=1: the served depth_scale fitted on TinyCity's validation drives (the mean
 # per-image median ratio against their exact depth) and written into the exported file.
 FIT_SCALE=${FIT_SCALE:-}
+# PHOTOS=DIR (or `udacity`: the Udacity dashcam frames, scripts/udacity_photos.sh): stage 1
+# trains on the same drives with photo materials (scat-synth --photo-textures, probability
+# PHOTO_PROB; docs/results/photo_textures.md); the scale fit and the TinyCity test numbers
+# stay on the plain drives.
+PHOTOS=${PHOTOS:-}
+PHOTO_PROB=${PHOTO_PROB:-0.5}
+# STAGE1_STEPS=N: stage 1 stops after N steps (0: the time limit alone). STAGE1_PICK: the
+# stage-1 checkpoint taken on, `best` (by TinyCity validation abs_rel) or `last`.
+STAGE1_STEPS=${STAGE1_STEPS:-0}
+STAGE1_PICK=${STAGE1_PICK:-best}
 CLIP=../shared/data/kitti_raw_clip
 DRIVE=2011_09_26/2011_09_26_drive_clip_sync
 
 if [ -z "${SKIP_BUILD:-}" ]; then
   bash scripts/setup.sh
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD_DIR" -j "$(nproc)" --target scat-synth scat-train scat-eval scat-export scat-predict scat-inspect
+  cmake --build "$BUILD_DIR" -j "$(nproc)" --target scat-synth scat-train scat-eval scat-export scat-predict scat-inspect \
+    scat-video-frames
 fi
 BIN="$BUILD_DIR/bin"
 mkdir -p "$OUT"
@@ -71,6 +83,19 @@ mkdir -p "$OUT"
 if [ ! -f "$OUT/tinycity/splits/train_files.txt" ]; then
   "$BIN/scat-synth" --output "$OUT/tinycity" --sequences "$SEQUENCES" --frames "$FRAMES" \
     --width "$W" --height "$H" --seed 2026 --preset road --no-stereo --test-fraction 0.1 --val-fraction 0.05
+fi
+TRAIN_DATA="$OUT/tinycity"
+if [ -n "$PHOTOS" ]; then
+  if [ "$PHOTOS" = udacity ]; then
+    PHOTOS="$OUT/photos"
+    scripts/udacity_photos.sh "$BIN" "$PHOTOS"
+  fi
+  TRAIN_DATA="$OUT/tinycity_photo"
+  if [ ! -f "$TRAIN_DATA/splits/train_files.txt" ]; then
+    "$BIN/scat-synth" --output "$TRAIN_DATA" --sequences "$SEQUENCES" --frames "$FRAMES" \
+      --width "$W" --height "$H" --seed 2026 --preset road --no-stereo --test-fraction 0.1 --val-fraction 0.05 \
+      --photo-textures "$PHOTOS" --photo-texture-prob "$PHOTO_PROB"
+  fi
 fi
 
 common=(--set model.width="$W" --set model.height="$H" --set train.batch_size="$BATCH"
@@ -85,7 +110,8 @@ elif [ -f "$S1/done" ]; then
 elif [ -f "$S1/last.ckpt" ]; then
   "$BIN/scat-train" --resume --output "$S1"  # Ctrl-C (exit 130) ends the script; rerun to resume
 else
-  "$BIN/scat-train" --data "$OUT/tinycity" --output "$S1" "${common[@]}" --set train.mode=supervised \
+  "$BIN/scat-train" --data "$TRAIN_DATA" --output "$S1" "${common[@]}" --set train.mode=supervised \
+    --set train.max_steps="$STAGE1_STEPS" \
     --set train.time_limit_minutes="$STAGE1_MIN" --set data.val_max_images=80 \
     --set output.checkpoint_every_steps=200 --set train.scheduler_step_epochs=8 --set augment.color_jitter_prob=0.8 \
     --set augment.brightness=0.35 --set augment.contrast=0.35 --set augment.saturation=0.4 \
@@ -97,7 +123,7 @@ if [ -n "$CANDIDATE" ]; then
   MODEL="$CANDIDATE"
 else
   touch "$S1/done"
-  MODEL="$S1/best.ckpt"
+  MODEL="$S1/$STAGE1_PICK.ckpt"
 fi
 
 # 3. Stage 2 on the real clip.

@@ -40,12 +40,8 @@ if [ -z "${SKIP_BUILD:-}" ]; then
 fi
 mkdir -p "$OUT/runs" "$RESULTS_DIR"
 
-# 1. Photographs: every 8th frame of the four Udacity dashcam clips (not undistorted: only
-#    their textures are used), hood cut off.
-for v in test_video project_video_cut test_small1 test_small2; do
-  "$BIN/scat-video-frames" --video "$SHARED/udacity_dashcam/video/$v.mp4" --intrinsics 0.5,0.9,0.5,0.5 \
-    --output "$OUT/photos/$v" --crop-bottom 0.08 --width 0 --height 0 --every 8 --min-motion 0 > /dev/null
-done
+# 1. Photographs: every 8th frame of the four Udacity dashcam clips.
+VIDEOS="$SHARED/udacity_dashcam/video" scripts/udacity_photos.sh "$BIN" "$OUT/photos"
 
 # 2. The two datasets: train-default.sh's TinyCity (600 road drives x 5 frames, seed 2026),
 #    and the same drives with photo materials.
