@@ -67,6 +67,32 @@ class Env {
                          Clock::time_point until, const std::function<bool()>& done);
 };
 
+// An Env that passes every call to another (LevelDB's EnvWrapper): a test Env derives from it
+// and overrides only what it changes. `target` must outlive it.
+class EnvWrapper : public Env {
+ public:
+  explicit EnvWrapper(Env* target) : target_(target) {}
+  Env* target() const { return target_; }
+
+  StatusOr<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path) override {
+    return target_->NewWritableFile(path);
+  }
+  StatusOr<std::string> ReadFile(const std::string& path) override { return target_->ReadFile(path); }
+  Status RenameFile(const std::string& from, const std::string& to) override { return target_->RenameFile(from, to); }
+  Status RemoveFile(const std::string& path) override { return target_->RemoveFile(path); }
+  Status SyncDir(const std::string& dir) override { return target_->SyncDir(dir); }
+  StatusOr<FileStat> Stat(const std::string& path) override { return target_->Stat(path); }
+  Status MakeDirs(const std::string& path) override { return target_->MakeDirs(path); }
+  Clock::time_point Now() override { return target_->Now(); }
+  bool WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock, Clock::time_point until,
+                 const std::function<bool()>& done) override {
+    return target_->WaitUntil(cv, lock, until, done);
+  }
+
+ private:
+  Env* const target_;
+};
+
 // Status for an errno of an operation on a path: ENOENT → NOT_FOUND, EACCES/EPERM/EROFS →
 // PERMISSION_DENIED, ENOSPC/EDQUOT/EFBIG → RESOURCE_EXHAUSTED, others INTERNAL.
 Status ErrnoStatus(const std::string& what, const std::string& path, int err);

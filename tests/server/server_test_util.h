@@ -5,12 +5,15 @@
 
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
 #include <chrono>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -185,6 +188,36 @@ inline double MetricValue(const std::string& text, const std::string& series) {
   }
   return -1;
 }
+
+// Every line the default logger writes from construction to Stop(), at trace level (for
+// tests that no secret is logged); Stop() (or the destructor) restores the level and sinks.
+class CapturedLog {
+ public:
+  CapturedLog()
+      : sink_(std::make_shared<spdlog::sinks::ostream_sink_mt>(text_)),
+        logger_(spdlog::default_logger()),
+        level_(logger_->level()) {
+    logger_->sinks().push_back(sink_);
+    logger_->set_level(spdlog::level::trace);
+  }
+  ~CapturedLog() { (void)Stop(); }
+  std::string Stop() {
+    if (!stopped_) {
+      logger_->flush();
+      logger_->sinks().pop_back();
+      logger_->set_level(level_);
+      stopped_ = true;
+    }
+    return text_.str();
+  }
+
+ private:
+  std::ostringstream text_;
+  std::shared_ptr<spdlog::sinks::ostream_sink_mt> sink_;
+  std::shared_ptr<spdlog::logger> logger_;
+  spdlog::level::level_enum level_;
+  bool stopped_ = false;
+};
 
 // Polls `cond` until it holds or ~20 s pass (for effects that land after an RPC returned,
 // e.g. a handler still finishing server-side). Returns whether it held.

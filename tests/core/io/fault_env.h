@@ -12,32 +12,27 @@
 
 namespace scat::testing {
 
-class FaultEnv : public Env {
+class FaultEnv : public EnvWrapper {
  public:
   enum class Mode {
     kIoError,    // EIO: INTERNAL, nothing written at that point
     kDiskFull,   // ENOSPC before anything is written: RESOURCE_EXHAUSTED
     kShortWrite, // an Append writes half its bytes, then ENOSPC (other points: as kDiskFull)
   };
-  FaultEnv(int fail_at, Mode mode) : fail_at_(fail_at), mode_(mode) {}
+  FaultEnv(int fail_at, Mode mode) : EnvWrapper(Env::Default()), fail_at_(fail_at), mode_(mode) {}
 
   int points() const { return points_; }   // write points seen so far
   bool failed() const { return failed_; }  // whether the chosen point was reached
 
   StatusOr<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path) override {
     if (Fail()) return Error("cannot create", path);
-    ASSIGN_OR_RETURN(auto file, Env::Default()->NewWritableFile(path));
+    ASSIGN_OR_RETURN(auto file, target()->NewWritableFile(path));
     return std::unique_ptr<WritableFile>(new File(this, path, std::move(file)));
   }
-  StatusOr<std::string> ReadFile(const std::string& path) override { return Env::Default()->ReadFile(path); }
   Status RenameFile(const std::string& from, const std::string& to) override {
     if (Fail()) return Error("rename failed onto", to);
-    return Env::Default()->RenameFile(from, to);
+    return target()->RenameFile(from, to);
   }
-  Status RemoveFile(const std::string& path) override { return Env::Default()->RemoveFile(path); }
-  Status SyncDir(const std::string& dir) override { return Env::Default()->SyncDir(dir); }
-  StatusOr<FileStat> Stat(const std::string& path) override { return Env::Default()->Stat(path); }
-  Status MakeDirs(const std::string& path) override { return Env::Default()->MakeDirs(path); }
 
  private:
   class File : public WritableFile {

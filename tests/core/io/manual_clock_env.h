@@ -15,10 +15,10 @@
 
 namespace scat::testing {
 
-class ManualClockEnv : public Env {
+class ManualClockEnv : public EnvWrapper {
  public:
   // Starts at an arbitrary fixed point far from the epoch (so "now - 1 h" is valid).
-  ManualClockEnv() : now_(Clock::time_point(std::chrono::hours(24 * 365))) {}
+  ManualClockEnv() : EnvWrapper(Env::Default()), now_(Clock::time_point(std::chrono::hours(24 * 365))) {}
 
   void Advance(Clock::duration d) { now_.store(now_.load() + d); }
 
@@ -31,18 +31,6 @@ class ManualClockEnv : public Env {
     }
     return true;
   }
-
-  StatusOr<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path) override {
-    return Env::Default()->NewWritableFile(path);
-  }
-  StatusOr<std::string> ReadFile(const std::string& path) override { return Env::Default()->ReadFile(path); }
-  Status RenameFile(const std::string& from, const std::string& to) override {
-    return Env::Default()->RenameFile(from, to);
-  }
-  Status RemoveFile(const std::string& path) override { return Env::Default()->RemoveFile(path); }
-  Status SyncDir(const std::string& dir) override { return Env::Default()->SyncDir(dir); }
-  StatusOr<FileStat> Stat(const std::string& path) override { return Env::Default()->Stat(path); }
-  Status MakeDirs(const std::string& path) override { return Env::Default()->MakeDirs(path); }
 
  private:
   std::atomic<Clock::time_point> now_;

@@ -14,36 +14,26 @@ namespace scat::serve {
 namespace {
 namespace fs = std::filesystem;
 
-// Reads of one path (`target`) go wrong the way `mode` says; everything else is the real disk.
-class ChangingFileEnv : public Env {
+// Reads of one path (`watched`) go wrong the way `mode` says; everything else is the real disk.
+class ChangingFileEnv : public EnvWrapper {
  public:
   enum class Mode { kNormal, kVanished, kReplacedMidRead, kStillBeingWritten };
-  ChangingFileEnv(std::string target, std::string replacement)
-      : target_(std::move(target)), replacement_(std::move(replacement)) {}
+  ChangingFileEnv(std::string watched, std::string replacement)
+      : EnvWrapper(Env::Default()), watched_(std::move(watched)), replacement_(std::move(replacement)) {}
   Mode mode = Mode::kNormal;
 
   StatusOr<std::string> ReadFile(const std::string& path) override {
-    if (path != target_ || mode == Mode::kNormal) return Env::Default()->ReadFile(path);
+    if (path != watched_ || mode == Mode::kNormal) return target()->ReadFile(path);
     if (mode == Mode::kVanished) return NotFoundError("cannot open " + path + ": No such file or directory");
-    ASSIGN_OR_RETURN(std::string bytes, Env::Default()->ReadFile(path));
+    ASSIGN_OR_RETURN(std::string bytes, target()->ReadFile(path));
     if (mode == Mode::kStillBeingWritten) return bytes.substr(0, bytes.size() * 2 / 3);
     // The first half read from the old file, the rest from the one renamed over it meanwhile.
-    ASSIGN_OR_RETURN(std::string other, Env::Default()->ReadFile(replacement_));
+    ASSIGN_OR_RETURN(std::string other, target()->ReadFile(replacement_));
     return bytes.substr(0, bytes.size() / 2) + other.substr(std::min(other.size(), bytes.size() / 2));
   }
-  StatusOr<std::unique_ptr<WritableFile>> NewWritableFile(const std::string& path) override {
-    return Env::Default()->NewWritableFile(path);
-  }
-  Status RenameFile(const std::string& from, const std::string& to) override {
-    return Env::Default()->RenameFile(from, to);
-  }
-  Status RemoveFile(const std::string& path) override { return Env::Default()->RemoveFile(path); }
-  Status SyncDir(const std::string& dir) override { return Env::Default()->SyncDir(dir); }
-  StatusOr<FileStat> Stat(const std::string& path) override { return Env::Default()->Stat(path); }
-  Status MakeDirs(const std::string& path) override { return Env::Default()->MakeDirs(path); }
 
  private:
-  std::string target_, replacement_;
+  std::string watched_, replacement_;
 };
 
 TEST(ModelManagerTest, AFileThatVanishesOrChangesWhileReadIsRefusedAndTheOldModelServes) {

@@ -1,8 +1,6 @@
 // Bearer-token authentication: for every RPC, or for the admin RPC only; health stays open.
 #include <gtest/gtest.h>
 
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 
 #include <fstream>
 #include <sstream>
@@ -82,12 +80,7 @@ INSTANTIATE_TEST_SUITE_P(Scopes, AuthTest, ::testing::Values("all", "admin"));
 // The token never reaches the log, at any level: not the configured one, not a wrong one a
 // client sends, not on a refused or an accepted call, nor when the server starts and stops.
 TEST(AuthLogging, NoTokenIsLoggedAtAnyLevel) {
-  std::ostringstream captured;
-  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(captured);
-  auto logger = spdlog::default_logger();
-  const auto level = logger->level();
-  logger->sinks().push_back(sink);
-  logger->set_level(spdlog::level::trace);
+  CapturedLog log;
   {
     ::scat::testing::TempDir tmp;
     std::ofstream(tmp / "token") << "s3cret-token\n";
@@ -110,10 +103,7 @@ TEST(AuthLogging, NoTokenIsLoggedAtAnyLevel) {
     }
     server->Shutdown();
   }
-  logger->flush();
-  logger->sinks().pop_back();
-  logger->set_level(level);
-  const std::string text = captured.str();
+  const std::string text = log.Stop();
   EXPECT_FALSE(text.empty());  // the server did log (start, reloads, shutdown)
   EXPECT_EQ(text.find("s3cret"), std::string::npos) << text;
   EXPECT_EQ(text.find("wr0ng-guess"), std::string::npos) << text;

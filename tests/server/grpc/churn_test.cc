@@ -30,12 +30,17 @@ bool EstimateOk(pb::DepthService::Stub& stub) {
 
 std::string Metrics(DepthServer& s) { return s.metrics().Text(); }
 
-TEST(StreamChurn, AThousandStreamsDroppedMidFlightLeaveNothingBehind) {
-  auto model = std::make_shared<FakeDepthModel>();
+// A server over a fake model with a stream window of 2 frames, serving.
+std::unique_ptr<DepthServer> StartServer() {
   ServerOptions o = TestOptions();
   o.stream_window = 2;
-  auto server = DepthServer::Create(o, FakeLoader(model)).value();
-  ASSERT_TRUE(server->LoadInitialModel().ok());
+  auto server = DepthServer::Create(o, FakeLoader(std::make_shared<FakeDepthModel>())).value();
+  EXPECT_TRUE(server->LoadInitialModel().ok());
+  return server;
+}
+
+TEST(StreamChurn, AThousandStreamsDroppedMidFlightLeaveNothingBehind) {
+  auto server = StartServer();
   auto stub = pb::DepthService::NewStub(Connect(*server));
   const int waves = 10, per_wave = 100;  // 100: the connection's max_concurrent_streams
   int cancelled = 0, answered = 0, refused = 0, other_errors = 0;
@@ -78,11 +83,7 @@ TEST(StreamChurn, AThousandStreamsDroppedMidFlightLeaveNothingBehind) {
 }
 
 TEST(StreamChurn, AClientThatStopsReadingIsHeldBackAndOthersAreServed) {
-  auto model = std::make_shared<FakeDepthModel>();
-  ServerOptions o = TestOptions();
-  o.stream_window = 2;
-  auto server = DepthServer::Create(o, FakeLoader(model)).value();
-  ASSERT_TRUE(server->LoadInitialModel().ok());
+  auto server = StartServer();
   auto stub = pb::DepthService::NewStub(Connect(*server));
   auto ctx = Ctx(120);
   auto stream = stub->EstimateStream(ctx.get());

@@ -6,8 +6,6 @@
 #include <fcntl.h>
 #include <grpc/support/log.h>
 #include <gtest/gtest.h>
-#include <spdlog/sinks/ostream_sink.h>
-#include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -141,12 +139,7 @@ TEST_F(TlsTest, MutualTlsRefusesClientsWithoutAValidCertificate) {
 // server's own log at trace level and everything written to stderr (gRPC's log at debug
 // verbosity among it) while the server starts, serves and refuses clients, and stops.
 TEST_F(TlsTest, NoPrivateKeyIsLoggedAtAnyLevel) {
-  std::ostringstream captured;
-  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(captured);
-  auto logger = spdlog::default_logger();
-  const auto level = logger->level();
-  logger->sinks().push_back(sink);
-  logger->set_level(spdlog::level::trace);
+  CapturedLog log;
   const fs::path err_path = fs::path(tmp_.path()) / "stderr.txt";
   std::fflush(stderr);
   const int saved_err = ::dup(2);
@@ -166,16 +159,14 @@ TEST_F(TlsTest, NoPrivateKeyIsLoggedAtAnyLevel) {
   ::dup2(saved_err, 2);
   ::close(saved_err);
   ::close(err_fd);
-  logger->flush();
-  logger->sinks().pop_back();
-  logger->set_level(level);
+  const std::string server_log = log.Stop();
   EXPECT_TRUE(good.ok()) << good.error_message();
   EXPECT_EQ(stranger.error_code(), grpc::StatusCode::UNAVAILABLE);
   EXPECT_EQ(none.error_code(), grpc::StatusCode::UNAVAILABLE);
   EXPECT_EQ(plain.error_code(), grpc::StatusCode::UNAVAILABLE);
-  const std::string text = captured.str() + Read(err_path);
-  EXPECT_NE(captured.str().find("event="), std::string::npos);  // the server did log
-  std::printf("captured: %zu bytes of server log, %zu of stderr\n", captured.str().size(), Read(err_path).size());
+  const std::string text = server_log + Read(err_path);
+  EXPECT_NE(server_log.find("event="), std::string::npos);  // the server did log
+  std::printf("captured: %zu bytes of server log, %zu of stderr\n", server_log.size(), Read(err_path).size());
   EXPECT_EQ(text.find("PRIVATE KEY"), std::string::npos) << text;
   // Every base64 line of every private key, and every 24-character piece of it.
   int pieces = 0;
