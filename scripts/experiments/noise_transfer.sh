@@ -122,16 +122,8 @@ evaluate() {  # checkpoint, name
     /usr/bin/python3 - "$OUT/eval" "$name" "$RESULTS_DIR" "$BUDGET" "$OUT/runs/$name/log.jsonl" <<'PY'
 import json, os, sys
 ev, name, results, budget, log = sys.argv[1:6]
-keep = ["abs_rel", "sq_rel", "rmse", "rmse_log", "a1", "a2", "a3"]
-def metrics(path):
-    r = json.load(open(path))
-    out = {k: r[k] for k in keep}
-    if "near" in r:
-        out["near"] = {k: r["near"][k] for k in keep}
-    if "scale" in r:
-        out["scale"] = r["scale"]
-    out["num_images"] = r.get("num_images")
-    return out
+sys.path.insert(0, "scripts/experiments")
+from eval_json import metrics
 res = {"run": name, "budget": budget,
        "clip": metrics(os.path.join(ev, name + ".clip.json")),
        "clip_metric": metrics(os.path.join(ev, name + ".clip_metric.json")),
@@ -227,7 +219,8 @@ arms = [a for a in ["control", "noise", "noise_bf16", "noise_photo"] + arms
 arms = list(dict.fromkeys(arms))
 groups = [("start (the default of 2026-12-18)", ["start"])] + [(a, sorted(k for k in runs if k.startswith(a + "_s"))) for a in arms]
 groups += [(f"uniform weight soup of {a} seeds {k[len('soup_' + a) + 1:].replace('-', ', ')}", [k])
-           for a in arms for k in sorted(runs) if k.startswith("soup_" + a + "_")]
+           for a in arms for k in sorted(runs)
+           if k.startswith("soup_" + a + "_") and k[len("soup_" + a) + 1:].replace("-", "").isdigit()]
 for label, names in groups:
     rs = [runs[n] for n in names if n in runs]
     if not rs:

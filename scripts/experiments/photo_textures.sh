@@ -88,16 +88,8 @@ run_arm() {
     /usr/bin/python3 - "$OUT/eval" "$name" "$RESULTS_DIR" "$arm" "$step" <<'PY'
 import json, os, sys
 ev, name, results, arm, step = sys.argv[1:6]
-keep = ["abs_rel", "sq_rel", "rmse", "rmse_log", "a1", "a2", "a3"]
-def metrics(path):
-    r = json.load(open(path))
-    out = {k: r[k] for k in keep}
-    if "near" in r:
-        out["near"] = {k: r["near"][k] for k in keep}
-    if "scale" in r:
-        out["scale"] = r["scale"]
-    out["num_images"] = r.get("num_images")
-    return out
+sys.path.insert(0, "scripts/experiments")
+from eval_json import metrics
 res = {"arm": arm, "step": int(step),
        "clip": metrics(os.path.join(ev, name + ".clip.json")),
        "clip_metric": metrics(os.path.join(ev, name + ".clip_metric.json")),
