@@ -6,10 +6,28 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "core/model/inference_depth_net.h"
 
 namespace scat {
 namespace {
+
+// The CPUID detection agrees with what the kernel reports (its flags include the OS's
+// support of the register state, as the detection checks XCR0).
+TEST(PrecisionNamesTest, DetectionAgreesWithTheKernelsCpuFlags) {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line, flags;
+  while (std::getline(cpuinfo, line))
+    if (line.rfind("flags", 0) == 0) {
+      flags = " " + line.substr(line.find(':') + 1) + " ";
+      break;
+    }
+  if (flags.empty()) GTEST_SKIP() << "no /proc/cpuinfo flags here";
+  const bool kernel = flags.find(" avx512_bf16 ") != std::string::npos || flags.find(" amx_bf16 ") != std::string::npos;
+  EXPECT_EQ(CpuHasNativeBf16(), kernel) << flags;
+}
 
 TEST(PrecisionNamesTest, ParseAndName) {
   EXPECT_EQ(*ParsePrecision("fp32"), Precision::kFloat32);
