@@ -1,5 +1,8 @@
 #include "core/checkpoint/metadata.h"
 
+#include <climits>
+#include <stdexcept>
+
 #include <ctime>
 
 namespace scat {
@@ -33,10 +36,25 @@ json CheckpointMetadata::ToJson() const {
   };
 }
 
+namespace {
+
+// An integer field that fits an int; a float or an out-of-range number is refused (converting
+// 1.9e29 to int is undefined behaviour: found by the checkpoint fuzzer, fuzz/known/).
+int IntField(const json& object, const char* key) {
+  const json& v = object.at(key);
+  const bool fits = (v.is_number_unsigned() && v.get<uint64_t>() <= static_cast<uint64_t>(INT_MAX)) ||
+                    (v.is_number_integer() && !v.is_number_unsigned() && v.get<int64_t>() >= INT_MIN &&
+                     v.get<int64_t>() <= INT_MAX);
+  if (!fits) throw std::range_error(std::string(key) + " must be an integer that fits 32 bits, got " + v.dump());
+  return static_cast<int>(v.get<int64_t>());
+}
+
+}  // namespace
+
 StatusOr<CheckpointMetadata> CheckpointMetadata::FromJson(const json& j) {
   CheckpointMetadata m;
   try {
-    m.format_version = j.at("format_version").get<int>();
+    m.format_version = IntField(j, "format_version");
     if (m.format_version > kCheckpointFormatVersion || m.format_version < 1)
       return UnimplementedError("checkpoint metadata format_version " + std::to_string(m.format_version) +
                                 " is not supported (this build reads 1.." +
@@ -44,11 +62,11 @@ StatusOr<CheckpointMetadata> CheckpointMetadata::FromJson(const json& j) {
     m.project_version = j.value("project_version", "");
     m.created_at = j.value("created_at", "");
     const json& a = j.at("architecture");
-    m.architecture.num_layers = a.at("num_layers").get<int>();
+    m.architecture.num_layers = IntField(a, "num_layers");
     m.architecture.kappa = a.at("kappa").get<double>();
     ASSIGN_OR_RETURN(m.architecture.kappa_form, ParseKappaForm(a.at("kappa_form").get<std::string>()));
-    m.architecture.height = a.at("height").get<int>();
-    m.architecture.width = a.at("width").get<int>();
+    m.architecture.height = IntField(a, "height");
+    m.architecture.width = IntField(a, "width");
     m.architecture.min_depth = a.at("min_depth").get<double>();
     m.architecture.max_depth = a.at("max_depth").get<double>();
     m.has_pose = j.at("has_pose").get<bool>();
@@ -60,6 +78,8 @@ StatusOr<CheckpointMetadata> CheckpointMetadata::FromJson(const json& j) {
     m.depth_scale = j.contains("inference") ? j["inference"].value("depth_scale", 1.0) : 1.0;
     m.weights_sha256 = j.value("weights_sha256", "");
   } catch (const json::exception& e) {
+    return InvalidArgumentError(std::string("checkpoint metadata: ") + e.what());
+  } catch (const std::range_error& e) {
     return InvalidArgumentError(std::string("checkpoint metadata: ") + e.what());
   }
   Status v = m.architecture.Validate();

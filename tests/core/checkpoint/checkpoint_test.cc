@@ -247,6 +247,28 @@ TEST(CheckpointTest, UnknownMetadataVersionIsUnimplemented) {
   EXPECT_EQ(CheckpointMetadata::FromJson(j).status().code(), StatusCode::kInvalidArgument);
 }
 
+// Found by the 10-minute checkpoint fuzzer (fuzz/known/checkpoint_metadata_float_to_int.bin):
+// num_layers 1.87e29 reached an undefined float-to-int conversion. Integer fields must be
+// integers that fit 32 bits.
+TEST(CheckpointTest, MetadataIntegersThatAreFloatsOrHugeAreRefused) {
+  using nlohmann::json;
+  auto j = SmallCheckpoint(false).metadata.ToJson();
+  for (const json& bad : {json(1.86667e29), json(18.5), json(int64_t{1} << 40), json(uint64_t{1} << 63), json("18")}) {
+    auto k = j;
+    k["architecture"]["num_layers"] = bad;
+    auto m = CheckpointMetadata::FromJson(k);
+    EXPECT_EQ(m.status().code(), StatusCode::kInvalidArgument) << bad.dump();
+  }
+  auto k = j;
+  k["architecture"]["width"] = 1.86667e29;
+  EXPECT_EQ(CheckpointMetadata::FromJson(k).status().message(),
+            "checkpoint metadata: width must be an integer that fits 32 bits, got 1.86667e+29");
+  auto bytes = ReadFile("fuzz/known/checkpoint_metadata_float_to_int.bin");
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  EXPECT_FALSE(DecodeCheckpoint(*bytes).ok());  // refused, with no undefined behaviour on the way
+  EXPECT_TRUE(CheckpointMetadata::FromJson(j).ok());  // the real metadata still reads
+}
+
 TEST(DeviceTest, ParseDevice) {
   EXPECT_TRUE(ParseDevice("cpu").ok());
   EXPECT_EQ(ParseDevice("tpu:7").status().code(), StatusCode::kInvalidArgument);
