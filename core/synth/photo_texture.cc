@@ -1,12 +1,14 @@
 #include "core/synth/photo_texture.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <random>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "core/io/image.h"
 
 namespace scat::synth {
 namespace fs = std::filesystem;
@@ -18,6 +20,7 @@ StatusOr<std::vector<std::string>> ListPhotos(const std::string& dir) {
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
     if (!it->is_regular_file(ec)) continue;
+    // PNG and JPEG only: the formats ReadImage decodes (core/io/image.h).
     std::string ext = it->path().extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
     if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") out.push_back(it->path().string());
@@ -49,8 +52,10 @@ StatusOr<std::vector<Texture>> MakePhotoTextures(const std::vector<std::string>&
   std::vector<Texture> out;
   const size_t n = std::min(paths.size(), static_cast<size_t>(o.max_images));
   for (size_t i = 0; i < n; ++i) {
-    const cv::Mat bgr = cv::imread(paths[i], cv::IMREAD_COLOR);
-    if (bgr.empty()) return DataLossError("photo " + paths[i] + " does not decode as an image");
+    // The project's bounded decoder: sizes read from the header before anything is allocated.
+    auto read = ReadImage(paths[i]);
+    if (!read.ok()) return DataLossError("photo texture " + read.status().message());  // names the file
+    const cv::Mat& bgr = *read;
     const int shorter = std::min(bgr.cols, bgr.rows);
     for (int c = 0; c < o.crops_per_image; ++c) {
       const float share = o.min_crop_share + (o.max_crop_share - o.min_crop_share) * unit(rng);

@@ -43,7 +43,7 @@ struct PhotoTextureOptions {
 StatusOr<std::vector<std::string>> ListPhotos(const std::string& dir);
 
 // The tiles of `paths` (INVALID_ARGUMENT for bad options, DATA_LOSS for a file that does not
-// decode, naming it).
+// decode, naming it and the decoder's reason).
 StatusOr<std::vector<Texture>> MakePhotoTextures(const std::vector<std::string>& paths,
                                                  const PhotoTextureOptions& options, uint32_t seed);
 

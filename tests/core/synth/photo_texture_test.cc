@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
@@ -105,7 +107,7 @@ TEST(PhotoTextureTest, BadInputsAreRefusedWithTheirCause) {
   std::fclose(f);
   auto bad = MakePhotoTextures({broken}, {}, 1);
   EXPECT_EQ(bad.status().code(), StatusCode::kDataLoss);
-  EXPECT_EQ(bad.status().message(), "photo " + broken + " does not decode as an image");
+  EXPECT_EQ(bad.status().message(), "photo texture " + broken + ": cannot decode image: unknown or malformed format");
   PhotoTextureOptions o;
   o.crop_px = 48;  // not a power of two
   EXPECT_EQ(MakePhotoTextures({broken}, o, 1).status().code(), StatusCode::kInvalidArgument);
