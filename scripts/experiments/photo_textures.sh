@@ -20,6 +20,9 @@
 #
 #   scripts/experiments/photo_textures.sh                 # STEPS="250 500 1000 1500 2000 3000"
 #   SKIP_BUILD=1 STEPS="250 500" scripts/experiments/photo_textures.sh
+#   ARMS=photo PROB=1.0 OUT=out/photo_p1 RESULTS_DIR=docs/results/photo_p1 scripts/experiments/photo_textures.sh
+#   ARMS=photo PHOTO_EVERY=4 PHOTO_CROPS=8 OUT=out/photo_more RESULTS_DIR=docs/results/photo_more \
+#     scripts/experiments/photo_textures.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUILD_DIR=${BUILD_DIR:-build}
@@ -28,6 +31,8 @@ RESULTS_DIR=${RESULTS_DIR:-docs/results/photo_textures}
 STEPS=${STEPS:-"250 500 1000 1500 2000 3000"}
 ARMS=${ARMS:-"plain photo"}
 PROB=${PROB:-0.5}
+PHOTO_EVERY=${PHOTO_EVERY:-8}   # every Nth dashcam frame is a photograph
+PHOTO_CROPS=${PHOTO_CROPS:-4}   # tiles cropped from each photograph
 SEED=${SEED:-1}
 W=320 H=96
 SHARED=../shared/data
@@ -40,16 +45,17 @@ if [ -z "${SKIP_BUILD:-}" ]; then
 fi
 mkdir -p "$OUT/runs" "$RESULTS_DIR"
 
-# 1. Photographs: every 8th frame of the four Udacity dashcam clips.
-VIDEOS="$SHARED/udacity_dashcam/video" scripts/udacity_photos.sh "$BIN" "$OUT/photos"
+# 1. Photographs: every PHOTO_EVERY-th frame of the four Udacity dashcam clips.
+EVERY=$PHOTO_EVERY VIDEOS="$SHARED/udacity_dashcam/video" scripts/udacity_photos.sh "$BIN" "$OUT/photos"
 
 # 2. The two datasets: train-default.sh's TinyCity (600 road drives x 5 frames, seed 2026),
 #    and the same drives with photo materials.
-for arm in $ARMS; do
+# The plain drives are made whatever ARMS says: every arm is scored on their test frames.
+for arm in plain $ARMS; do
   data="$OUT/tinycity_$arm"
   [ -f "$data/splits/train_files.txt" ] && continue
   extra=()
-  [ "$arm" = photo ] && extra=(--photo-textures "$OUT/photos" --photo-texture-prob "$PROB")
+  [ "$arm" = photo ] && extra=(--photo-textures "$OUT/photos" --photo-texture-prob "$PROB" --photo-crops "$PHOTO_CROPS")
   "$BIN/scat-synth" --output "$data" --sequences 600 --frames 5 --width $W --height $H --seed 2026 --preset road \
     --no-stereo --test-fraction 0.1 --val-fraction 0.05 "${extra[@]}"
 done
