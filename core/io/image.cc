@@ -94,7 +94,7 @@ StatusOr<cv::Mat> ReadImage(const std::string& path, const ImageLimits& limits) 
 bool HasImageExtension(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".ppm" || e == ".tif" || e == ".tiff";
+  return e == ".png" || e == ".jpg" || e == ".jpeg";
 }
 
 StatusOr<std::string> EncodePng(const cv::Mat& image) {

@@ -30,15 +30,17 @@ struct ImageSize {
 };
 StatusOr<ImageSize> ProbeImageSize(std::string_view bytes);
 
-// Decodes encoded bytes (PNG, JPEG, and whatever else OpenCV reads) to 8-bit BGR.
-// INVALID_ARGUMENT for empty or undecodable data, OUT_OF_RANGE past the limits.
+// Decodes encoded PNG or JPEG bytes to 8-bit BGR (other formats OpenCV knows are refused:
+// their headers are not size-checked). INVALID_ARGUMENT for empty, undecodable or other
+// formats' data, OUT_OF_RANGE past the limits.
 StatusOr<cv::Mat> DecodeImage(std::string_view bytes, const ImageLimits& limits = {});
 
 // Reads and decodes a file. NOT_FOUND when missing.
 StatusOr<cv::Mat> ReadImage(const std::string& path, const ImageLimits& limits = {});
 
-// Whether a file name has an image extension this project reads (png, jpg, jpeg, bmp, ppm,
-// tif, tiff; case-insensitive). Used by the tools that take a folder of images.
+// Whether a file name has an image extension this project decodes (png, jpg, jpeg;
+// case-insensitive). Used by the tools that take a folder of images, so a folder's .bmp or
+// .tiff files are skipped rather than failing to decode one by one.
 bool HasImageExtension(const std::string& path);
 
 // Encodes to PNG (any depth OpenCV's PNG writer takes: 8/16-bit, 1/3/4 channels).

@@ -144,7 +144,9 @@ TEST(ImageTest, BadInputsGetSpecificErrors) {
 TEST(ImageTest, ImageExtensions) {
   EXPECT_TRUE(HasImageExtension("dir/0000000000.png"));
   EXPECT_TRUE(HasImageExtension("A.JPEG"));
-  EXPECT_TRUE(HasImageExtension("x.tiff"));
+  EXPECT_FALSE(HasImageExtension("x.tiff"));  // DecodeImage refuses TIFF and BMP, so
+  EXPECT_FALSE(HasImageExtension("x.bmp"));   // folder listings skip them
+  EXPECT_TRUE(HasImageExtension("x.Jpg"));
   EXPECT_FALSE(HasImageExtension("calib_cam_to_cam.txt"));
   EXPECT_FALSE(HasImageExtension("png"));
 }

@@ -42,6 +42,17 @@ struct Fixture {
   std::unique_ptr<Batcher> batcher;
 };
 
+// Jobs a test has submitted, with the futures of their results, in submission order.
+struct Submitted {
+  void Add(Batcher& batcher, std::shared_ptr<BatchJob> job) {
+    done.push_back(job->result.get_future());
+    ASSERT_TRUE(batcher.Submit(job).ok());
+    jobs.push_back(std::move(job));
+  }
+  std::vector<std::shared_ptr<BatchJob>> jobs;
+  std::vector<std::future<StatusOr<BatchOutput>>> done;
+};
+
 // One frame keeps the single inference thread busy while six more queue; then all run: the
 // first alone, the six in batches of at most max_batch_size (4). Every result checked.
 void RunOneThenSixQueued(Fixture& f) {
@@ -49,17 +60,12 @@ void RunOneThenSixQueued(Fixture& f) {
   auto first_done = first->result.get_future();
   ASSERT_TRUE(f.batcher->Submit(first).ok());
   f.model->WaitEntered(1);  // the single inference thread is busy with `first`
-  std::vector<std::shared_ptr<BatchJob>> jobs;
-  std::vector<std::future<StatusOr<BatchOutput>>> done;
-  for (int i = 0; i < 6; ++i) {
-    jobs.push_back(Job(f.loaded));
-    done.push_back(jobs.back()->result.get_future());
-    ASSERT_TRUE(f.batcher->Submit(jobs.back()).ok());
-  }
+  Submitted queued;
+  for (int i = 0; i < 6; ++i) queued.Add(*f.batcher, Job(f.loaded));
   EXPECT_EQ(f.batcher->queue_depth(Priority::kLive), 6);
   f.model->Release();
   ASSERT_TRUE(first_done.get().ok());
-  for (auto& d : done) {
+  for (auto& d : queued.done) {
     auto r = d.get();
     ASSERT_TRUE(r.ok()) << r.status();
     EXPECT_EQ(r->disparity.sizes(), (std::vector<int64_t>{1, 64, 128}));
@@ -173,13 +179,11 @@ TEST(Batcher, ProbeFramesRunLastAndAloneOnePerPass) {
   auto running = Job(f.loaded);
   ASSERT_TRUE(f.batcher->Submit(running).ok());
   f.model->WaitEntered(1);
-  std::vector<std::shared_ptr<BatchJob>> jobs;
-  std::vector<std::future<StatusOr<BatchOutput>>> done;
+  Submitted queued;
   auto add = [&](Priority p, float value) {
-    jobs.push_back(Job(f.loaded, p));
-    jobs.back()->input.fill_(value);
-    done.push_back(jobs.back()->result.get_future());
-    ASSERT_TRUE(f.batcher->Submit(jobs.back()).ok());
+    auto job = Job(f.loaded, p);
+    job->input.fill_(value);
+    queued.Add(*f.batcher, std::move(job));
   };
   add(Priority::kProbe, 3);  // queued first ...
   add(Priority::kProbe, 3);
@@ -189,7 +193,7 @@ TEST(Batcher, ProbeFramesRunLastAndAloneOnePerPass) {
   EXPECT_EQ(f.batcher->queue_depth(Priority::kProbe), 2);
   EXPECT_EQ(testing::MetricValue(f.metrics.Text(), "scat_queue_depth{priority=\"probe\"}"), 2);
   f.model->Release();
-  for (auto& d : done) EXPECT_TRUE(d.get().ok());
+  for (auto& d : queued.done) EXPECT_TRUE(d.get().ok());
   // ... but ran last, never batched with other frames, one per forward pass.
   EXPECT_EQ(f.model->batch_sizes(), (std::vector<int64_t>{1, 3, 1, 1}));
   EXPECT_EQ(f.model->first_values(), (std::vector<float>{0, 1, 3, 3}));
@@ -272,18 +276,13 @@ TEST(Batcher, TheBatchingDelayRunsOnTheClock) {
   o.max_queue_delay_us = 1000 * 1000;
   Fixture f(o, &clock);
   f.model->Release();
-  std::vector<std::shared_ptr<BatchJob>> jobs;
-  std::vector<std::future<StatusOr<BatchOutput>>> done;
-  for (int i = 0; i < 3; ++i) {
-    jobs.push_back(Job(f.loaded));
-    done.push_back(jobs.back()->result.get_future());
-    ASSERT_TRUE(f.batcher->Submit(jobs.back()).ok());
-  }
+  Submitted queued;
+  for (int i = 0; i < 3; ++i) queued.Add(*f.batcher, Job(f.loaded));
   // Three of four frames and no clock time passed: the batch waits to fill.
   EXPECT_EQ(f.batcher->queue_depth(Priority::kLive), 3);
   EXPECT_TRUE(f.model->batch_sizes().empty());
   clock.Advance(std::chrono::seconds(1));  // the oldest frame has waited the delay
-  for (auto& d : done) {
+  for (auto& d : queued.done) {
     auto r = d.get();
     ASSERT_TRUE(r.ok()) << r.status();
     EXPECT_EQ(r->batch_size, 3);
