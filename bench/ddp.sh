@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Data-parallel training against one process, in the same run (issue "Deployment and
 # scale-out", section 4): scat-train's images/s with one process and one thread, one process
-# and two threads, and two ranks (--nproc 2) with one thread each, alternated ROUNDS times
-# (order a b c c b a ...) on the same TinyCity set, the same global batch and steps. Prints
-# each run and the medians' ratios against one process with all THREADS threads.
+# and two threads, and two ranks (--nproc 2) with one thread each, with the gradient
+# all-reduce overlapped with backward() (dist.overlap, the default) and after it, alternated
+# ROUNDS times (order a b c d d c b a ...) on the same TinyCity set, the same global batch and
+# steps. Prints each run and the medians' ratios against one process with all THREADS threads.
 #
 #   bench/ddp.sh                          # ROUNDS=2 STEPS=40 SIZE=320x96 BATCH=4 MODE=baseline
 #   MODE=scat SIZE=128x64 bench/ddp.sh
@@ -39,14 +40,15 @@ run() {  # label, launcher args, threads
 }
 
 declare -A results
-labels=("1proc_1thread" "1proc_${THREADS}threads" "2ranks_1thread")
+labels=("1proc_1thread" "1proc_${THREADS}threads" "2ranks_1thread" "2ranks_1thread_no_overlap")
 for r in $(seq "$ROUNDS"); do
   order=("${labels[@]}")
-  [ $((r % 2)) = 0 ] && order=("${labels[2]}" "${labels[1]}" "${labels[0]}")
+  [ $((r % 2)) = 0 ] && order=("${labels[3]}" "${labels[2]}" "${labels[1]}" "${labels[0]}")
   for l in "${order[@]}"; do
     case "$l" in
       1proc_1thread) v=$(run "$l" "" 1) ;;
       2ranks_1thread) v=$(run "$l" "--nproc 2" 1) ;;
+      2ranks_1thread_no_overlap) v=$(run "$l" "--nproc 2 --set dist.overlap=false" 1) ;;
       *) v=$(run "$l" "" "$THREADS") ;;
     esac
     echo "round $r $l: $v images/s"

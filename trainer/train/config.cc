@@ -130,6 +130,7 @@ std::vector<Table::Option> Options() {
       Bind("output.plot", &TrainConfig::plot, "draw loss.png at the end"),
       Bind("dist.timeout_seconds", &TrainConfig::dist_timeout_seconds, "data-parallel runs (RANK/WORLD_SIZE or --nproc): how long a rank waits for its peers to meet and for each collective (rank 0's validation included) before it fails with UNAVAILABLE"),
       Bind("dist.bucket_mb", &TrainConfig::dist_bucket_mb, "data-parallel runs: gradients are averaged over the ranks in flat buckets of about this many MiB (one Gloo all-reduce each)"),
+      Bind("dist.overlap", &TrainConfig::dist_overlap, "data-parallel runs, modes baseline and supervised: start each gradient bucket's all-reduce as soon as backward() has computed it (PyTorch DDP's overlap) instead of all after backward(); the result is the same to the bit"),
       Bind("dist.check_every_steps", &TrainConfig::dist_check_every_steps, "data-parallel runs: compare the ranks' weights (sum and sum of squares) every this many steps and stop with INTERNAL if they differ; 0 = never"),
   };
 }

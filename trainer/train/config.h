@@ -127,6 +127,7 @@ struct TrainConfig {
   // dist.* (data-parallel training; the ranks come from RANK / WORLD_SIZE, distributed.h)
   int dist_timeout_seconds = 600;  // a rank waits this long for its peers and each collective
   int dist_bucket_mb = 25;         // gradients are averaged in flat buckets of this many MiB
+  bool dist_overlap = true;        // average gradients during backward() (baseline, supervised)
   int dist_check_every_steps = 100;  // compare the replicas' weights every this many steps; 0 = never
 };
 

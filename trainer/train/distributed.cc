@@ -6,6 +6,8 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <mutex>
+#include <optional>
 
 namespace scat::train {
 namespace {
@@ -116,6 +118,14 @@ Status Collective::Average(const std::vector<torch::Tensor>& tensors) {
   return Status::Ok();
 }
 
+namespace {
+// The message of Collective::AllReduce for the gradients, for the all-reduces GradientAverager starts.
+std::string GradientAllReduceFailure(const DistributedOptions& o, const std::exception& e) {
+  return "gradient all-reduce across " + std::to_string(o.world_size) + " ranks failed on rank " +
+         std::to_string(o.rank) + " (a peer stopped or timed out): " + e.what();
+}
+}  // namespace
+
 Status Collective::AverageGradients(const std::vector<torch::Tensor>& params) {
   std::vector<torch::Tensor> grads;
   for (const auto& p : params)
@@ -175,6 +185,120 @@ StatusOr<bool> Collective::Identical(const std::vector<torch::Tensor>& tensors) 
   RETURN_IF_ERROR(AllReduce(hi, c10d::ReduceOp::MAX, "replica check"));
   RETURN_IF_ERROR(AllReduce(lo, c10d::ReduceOp::MAX, "replica check"));
   return torch::equal(hi[0], -lo[0]);
+}
+
+struct GradientAverager::State {
+  // One bucket's all-reduce, launched when its last gradient arrived (or by Finish()).
+  struct Launched {
+    std::vector<size_t> positions;  // the bucket's parameters that have a gradient
+    at::Tensor flat;                // their gradients packed; summed in place by Gloo
+    c10::intrusive_ptr<c10d::Work> work;
+  };
+
+  // Packs bucket b's gradients and starts its all-reduce without waiting. Caller holds mu.
+  void Launch(size_t b) {
+    Launched l;
+    const size_t begin = b == 0 ? 0 : bucket_end[b - 1];
+    std::vector<torch::Tensor> have;
+    for (size_t k = begin; k < bucket_end[b]; ++k) {
+      if (!grads[k].defined()) continue;
+      l.positions.push_back(k);
+      have.push_back(grads[k]);
+    }
+    if (!have.empty() && status.ok()) {
+      try {
+        torch::NoGradGuard no_grad;
+        l.flat = Pack(have, 0, have.size(), torch::kFloat);
+        std::vector<at::Tensor> one = {l.flat};
+        c10d::AllreduceOptions ao;
+        ao.reduceOp = c10d::ReduceOp::SUM;
+        ao.timeout = collective->options_.timeout;
+        l.work = collective->group_->allreduce(one, ao);
+      } catch (const std::exception& e) {
+        status = UnavailableError(GradientAllReduceFailure(collective->options_, e));
+      }
+    }
+    launched[b] = std::move(l);
+  }
+
+  Collective* collective;
+  std::vector<torch::Tensor> params;  // in reverse order: the order backward() reaches them
+  std::vector<torch::Tensor> grads;   // the gradient each hook saw, by position
+  std::vector<size_t> bucket_end;     // bucket b holds positions [bucket_end[b - 1], bucket_end[b])
+  std::vector<size_t> bucket_of;      // position -> bucket
+  std::vector<size_t> waiting;        // per bucket: gradients not yet computed
+  std::vector<std::optional<Launched>> launched;
+  std::vector<unsigned> hooks;        // by position
+  Status status;
+  bool finished = false;
+  std::mutex mu;  // hooks run on the thread that runs backward(); guarded all the same
+};
+
+GradientAverager::GradientAverager(Collective* collective, const std::vector<torch::Tensor>& params)
+    : state_(std::make_unique<State>()) {
+  State& st = *state_;
+  st.collective = collective;
+  for (auto it = params.rbegin(); it != params.rend(); ++it)
+    if (it->requires_grad()) st.params.push_back(*it);
+  const size_t n = st.params.size();
+  st.grads.resize(n);
+  st.bucket_of.resize(n);
+  int64_t bytes = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const int64_t b = st.params[k].numel() * 4;
+    if (k > 0 && bytes + b > collective->options_.bucket_bytes) {
+      st.bucket_end.push_back(k);
+      bytes = 0;
+    }
+    bytes += b;
+    st.bucket_of[k] = st.bucket_end.size();
+  }
+  if (n > 0) st.bucket_end.push_back(n);
+  for (size_t b = 0; b < st.bucket_end.size(); ++b)
+    st.waiting.push_back(st.bucket_end[b] - (b == 0 ? 0 : st.bucket_end[b - 1]));
+  st.launched.resize(st.bucket_end.size());
+  State* s = state_.get();
+  for (size_t k = 0; k < n; ++k) {
+    st.hooks.push_back(st.params[k].register_hook([s, k](const torch::Tensor& grad) {
+      std::lock_guard<std::mutex> lock(s->mu);
+      if (s->finished || s->grads[k].defined()) return;
+      s->grads[k] = grad;
+      const size_t b = s->bucket_of[k];
+      if (--s->waiting[b] == 0) s->Launch(b);
+    }));
+  }
+}
+
+GradientAverager::~GradientAverager() {
+  for (size_t k = 0; k < state_->hooks.size(); ++k) state_->params[k].remove_hook(state_->hooks[k]);
+}
+
+Status GradientAverager::Finish() {
+  State& st = *state_;
+  std::lock_guard<std::mutex> lock(st.mu);
+  if (st.finished) return FailedPreconditionError("GradientAverager::Finish() called twice");
+  st.finished = true;
+  // Buckets with a parameter that got no gradient: reduced now, in bucket order (the same on
+  // every rank, as the same step leaves the same parameters without one).
+  for (size_t b = 0; b < st.launched.size(); ++b)
+    if (!st.launched[b]) st.Launch(b);
+  torch::NoGradGuard no_grad;
+  const double world = st.collective->world_size();
+  for (auto& l : st.launched) {
+    if (!l->work) continue;
+    try {
+      l->work->wait();
+    } catch (const std::exception& e) {
+      if (st.status.ok()) st.status = UnavailableError(GradientAllReduceFailure(st.collective->options_, e));
+      continue;
+    }
+    if (!st.status.ok()) continue;
+    l->flat.div_(world);
+    std::vector<torch::Tensor> targets;
+    for (size_t k : l->positions) targets.push_back(st.params[k].grad());
+    Unpack(l->flat, targets, 0, targets.size());
+  }
+  return st.status;
 }
 
 }  // namespace scat::train

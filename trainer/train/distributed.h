@@ -52,6 +52,8 @@ struct DistributedOptions {
 // is not a number in range.
 StatusOr<DistributedOptions> DistributedOptionsFromEnv();
 
+class GradientAverager;
+
 class Collective {
  public:
   // Meets the other ranks (rank 0 starts the store). UNAVAILABLE when they do not all come
@@ -82,6 +84,7 @@ class Collective {
   StatusOr<bool> Identical(const std::vector<torch::Tensor>& tensors);
 
  private:
+  friend class GradientAverager;
   Collective(DistributedOptions options, c10::intrusive_ptr<c10d::Store> store,
              c10::intrusive_ptr<c10d::ProcessGroup> group);
   Status AllReduce(std::vector<at::Tensor>& tensors, int op, const char* what);
@@ -89,6 +92,30 @@ class Collective {
   DistributedOptions options_;
   c10::intrusive_ptr<c10d::Store> store_;
   c10::intrusive_ptr<c10d::ProcessGroup> group_;
+};
+
+// AverageGradients() overlapped with backward(), as PyTorch's DDP does it: hooks on the
+// parameters launch a bucket's all-reduce (asynchronously, on Gloo's thread) as soon as every
+// gradient in it has been computed, so the transfer of the last layers' gradients runs while
+// backward() is still computing the first layers'. Buckets of about bucket_bytes are made in
+// reverse parameter order (the order backward() produces gradients). Make one before
+// backward() and call Finish() after it: it waits for the launched all-reduces, reduces the
+// buckets that did not fill (parameters that got no gradient this step), and writes the
+// means into .grad(). The result is bit-equal to AverageGradients() (the same element-wise
+// sums over the ranks). For one backward() per object; the hooks go with the object.
+class GradientAverager {
+ public:
+  GradientAverager(Collective* collective, const std::vector<torch::Tensor>& params);
+  ~GradientAverager();
+  GradientAverager(const GradientAverager&) = delete;
+  GradientAverager& operator=(const GradientAverager&) = delete;
+
+  // UNAVAILABLE as AverageGradients() when a collective fails; FAILED_PRECONDITION when called twice.
+  Status Finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 }  // namespace scat::train

@@ -94,6 +94,19 @@ inline Status AverageGradientsOverRanks(const ModeContext& c, const std::vector<
   return c.collective ? c.collective->AverageGradients(params) : Status::Ok();
 }
 
+// For a step whose backward() produces every gradient the step keeps: in a distributed run
+// with dist.overlap on, a GradientAverager that averages them while backward() runs (call
+// FinishAveraging after it); nullptr otherwise, and FinishAveraging averages after backward().
+inline std::unique_ptr<GradientAverager> StartOverlappedAveraging(const ModeContext& c,
+                                                                  const std::vector<torch::Tensor>& params) {
+  if (!c.collective || !c.config.dist_overlap) return nullptr;
+  return std::make_unique<GradientAverager>(c.collective.get(), params);
+}
+inline Status FinishAveraging(const ModeContext& c, const std::vector<torch::Tensor>& params,
+                              GradientAverager* overlapped) {
+  return overlapped ? overlapped->Finish() : AverageGradientsOverRanks(c, params);
+}
+
 // Wall seconds since t (the steps' timings).
 inline double SecondsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

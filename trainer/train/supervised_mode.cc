@@ -77,11 +77,13 @@ class SupervisedMode : public TrainingMode {
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
       const auto t1 = std::chrono::steady_clock::now();
       adam_.zero_grad();
+      // A frozen-depth step drops the depth gradients after backward(): averaged after it.
+      auto overlapped = depth_frozen ? nullptr : StartOverlappedAveraging(c_, params_);
       total.backward();
       stats.backward_s = SecondsSince(t1);
       const auto t2 = std::chrono::steady_clock::now();
       if (depth_frozen) DropGradients(*c_.depth);
-      RETURN_IF_ERROR(AverageGradientsOverRanks(c_, params_));
+      RETURN_IF_ERROR(FinishAveraging(c_, params_, overlapped.get()));
       adam_.step();
       ++steps_;
       stats.optimizer_s = SecondsSince(t2);

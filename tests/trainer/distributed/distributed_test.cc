@@ -67,6 +67,62 @@ TEST(CollectiveTest, TwoRanksAverageMeanAgreeAndBroadcast) {
   EXPECT_TRUE(f1.empty()) << f1.front();
 }
 
+// The overlapped averager gives AverageGradients()'s gradients to the bit: a small network
+// whose layers span several 64-byte buckets, one layer left out of the loss (no gradient:
+// its bucket is reduced by Finish()), each rank with its own input.
+TEST(CollectiveTest, OverlappedAveragingEqualsAveragingAfterBackward) {
+  const int port = testing::FreeLoopbackPort();
+  auto run = [&](int rank, std::vector<std::string>* failures) {
+    auto c = Collective::Connect(Rank(rank, port));
+    if (!c.ok()) return failures->push_back(c.status().ToString());
+    auto check = [&](bool ok, const std::string& what) {
+      if (!ok) failures->push_back("rank " + std::to_string(rank) + ": " + what);
+    };
+    auto grads_of = [&](bool overlap) {
+      torch::nn::Sequential net(torch::nn::Linear(6, 5), torch::nn::Tanh(), torch::nn::Linear(5, 4),
+                                torch::nn::Tanh(), torch::nn::Linear(4, 1));
+      torch::nn::Linear unused(3, 2);
+      std::vector<torch::Tensor> params = net->parameters();
+      for (const auto& p : unused->parameters()) params.push_back(p);
+      {  // the same weights on both ranks and in both passes (the ranks are threads here:
+         // no global random generator), and each rank's own batch
+        torch::NoGradGuard no_grad;
+        for (size_t k = 0; k < params.size(); ++k)
+          params[k].copy_((torch::arange(params[k].numel()).to(torch::kFloat) * 0.37 + static_cast<double>(k)).sin().view_as(params[k]));
+      }
+      const auto input = (torch::arange(48).to(torch::kFloat) * 0.11 * (rank + 1)).cos().view({8, 6});
+      const torch::Tensor loss = net->forward(input).pow(2).mean();
+      if (overlap) {
+        GradientAverager averager(c->get(), params);
+        loss.backward();
+        check(averager.Finish().ok(), "Finish");
+        check(averager.Finish().code() == StatusCode::kFailedPrecondition, "Finish twice is refused");
+      } else {
+        loss.backward();
+        check((*c)->AverageGradients(params).ok(), "AverageGradients");
+      }
+      std::vector<torch::Tensor> grads;
+      for (const auto& p : params) grads.push_back(p.grad().defined() ? p.grad().clone() : torch::Tensor());
+      return grads;
+    };
+    const auto after = grads_of(false), during = grads_of(true);
+    check(after.size() == 8 && during.size() == 8, "8 parameters");
+    for (size_t k = 0; k < after.size() && k < during.size(); ++k) {
+      check(after[k].defined() == during[k].defined(), "the same gradients are defined");
+      if (after[k].defined() && during[k].defined()) check(torch::equal(after[k], during[k]), "bit-equal gradients");
+    }
+    check(!during[6].defined() && !during[7].defined(), "the unused layer has no gradient");
+    // The average is not one rank's own gradient: the ranks' batches differ.
+    check(during[0].abs().sum().item<double>() > 0, "a gradient");
+  };
+  std::vector<std::string> f0, f1;
+  std::thread other(run, 1, &f1);
+  run(0, &f0);
+  other.join();
+  EXPECT_TRUE(f0.empty()) << f0.front();
+  EXPECT_TRUE(f1.empty()) << f1.front();
+}
+
 TEST(CollectiveTest, ARankWhosePeersNeverComeIsUnavailable) {
   DistributedOptions o = Rank(1, testing::FreeLoopbackPort());  // nobody starts rank 0's store
   o.timeout = std::chrono::seconds(2);
