@@ -3,7 +3,7 @@
 #   scripts/test.sh            # everything but the tests labelled `slow`
 #   SCAT_TEST_LABELS=slow scripts/test.sh   # only the slow ones (long trainings, soak runs)
 #   SCAT_SANITIZE=address,undefined scripts/test.sh   # the suite under ASan + UBSan (build-address-undefined/)
-#   SCAT_SANITIZE=thread SCAT_TEST_REGEX=test_server_engine scripts/test.sh   # TSan, the batcher's tests
+#   SCAT_SANITIZE=thread SCAT_TEST_REGEX="test_server_(engine|grpc|sweep)" scripts/test.sh   # TSan, the server's threads
 # Sanitizer runs use their own build folder, and the suppressions in fuzz/lsan.supp and
 # tests/tsan.supp, each explained there (docs/hardening.md has the results).
 set -euo pipefail

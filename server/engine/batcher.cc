@@ -245,12 +245,16 @@ double Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch, BatchJob::Cloc
   if (!disp.ok())
     spdlog::error("event=forward_failed frames={} code={} message=\"{}\"", n, StatusCodeName(disp.status().code()),
                   disp.status().message());
+  // Every result is made before the first is delivered, and the batch's tensors are let go:
+  // once a caller has its result it may drop the last reference to what its view shares with
+  // the batch (the storage, the version counter), and this thread must not touch those after.
+  std::vector<StatusOr<BatchOutput>> results;
+  results.reserve(n);
   for (int i = 0; i < n; ++i) {
-    auto& j = batch[i];
-    const double queue_seconds = SecondsBetween(j->enqueued, start);
+    const double queue_seconds = SecondsBetween(batch[i]->enqueued, start);
     if (metrics_) metrics_->QueueWait(queue_seconds);
     if (!disp.ok()) {
-      j->result.set_value(disp.status());
+      results.push_back(disp.status());
       continue;
     }
     BatchOutput out;
@@ -258,8 +262,11 @@ double Batcher::Run(std::vector<std::shared_ptr<BatchJob>> batch, BatchJob::Cloc
     out.queue_seconds = queue_seconds;
     out.inference_seconds = inference_seconds;
     out.batch_size = n;
-    j->result.set_value(std::move(out));
+    results.push_back(std::move(out));
   }
+  disp = InternalError("delivered");
+  inputs.clear();
+  for (int i = 0; i < n; ++i) batch[i]->result.set_value(std::move(results[i]));
   return inference_seconds;
 }
 
