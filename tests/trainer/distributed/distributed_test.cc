@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "core/checkpoint/checkpoint.h"
@@ -36,28 +37,18 @@ DistributedOptions Rank(int rank, int port) {
   return o;
 }
 
-TEST(CollectiveTest, TwoRanksAverageMeanAgreeAndBroadcast) {
+using Check = std::function<void(bool ok, const std::string& what)>;
+
+// Runs `body` on two ranks that have met on a free loopback port, rank 1 on a thread of its
+// own; every failed check is reported with its rank.
+void OnTwoRanks(const std::function<void(Collective& c, int rank, const Check& check)>& body) {
   const int port = testing::FreeLoopbackPort();
   auto run = [&](int rank, std::vector<std::string>* failures) {
     auto c = Collective::Connect(Rank(rank, port));
     if (!c.ok()) return failures->push_back(c.status().ToString());
-    auto check = [&](bool ok, const std::string& what) {
+    body(**c, rank, [&](bool ok, const std::string& what) {
       if (!ok) failures->push_back("rank " + std::to_string(rank) + ": " + what);
-    };
-    // 40 + 3 + 1 floats in 64-byte buckets: the first tensor is a bucket of its own.
-    std::vector<torch::Tensor> t = {torch::full({40}, float(rank + 1)), torch::arange(3).to(torch::kFloat) * (rank + 1),
-                                    torch::full({1, 1}, rank == 0 ? -1.f : 3.f)};
-    check((*c)->Average(t).ok(), "Average");
-    check(torch::allclose(t[0], torch::full({40}, 1.5f)), "bucket 1 is the mean");
-    check(torch::allclose(t[1], torch::tensor({0.f, 1.5f, 3.f})), "bucket 2 is the mean");
-    check(t[2].item<float>() == 1.f && t[2].sizes() == torch::IntArrayRef({1, 1}), "shape and value kept");
-    check(*(*c)->Mean(rank == 0 ? 2.0 : 5.0) == 3.5, "Mean");
-    check(*(*c)->Any(rank == 1) && !*(*c)->Any(false), "Any");
-    std::vector<torch::Tensor> b = {torch::full({5}, float(rank * 10 + 7)), torch::full({2, 2}, float(rank))};
-    check(!*(*c)->Identical(b), "different tensors are not identical");
-    check((*c)->Broadcast(b).ok(), "Broadcast");
-    check(torch::equal(b[0], torch::full({5}, 7.f)) && torch::equal(b[1], torch::zeros({2, 2})), "rank 0's values");
-    check(*(*c)->Identical(b), "broadcast tensors are identical");
+    });
   };
   std::vector<std::string> f0, f1;
   std::thread other(run, 1, &f1);
@@ -67,17 +58,30 @@ TEST(CollectiveTest, TwoRanksAverageMeanAgreeAndBroadcast) {
   EXPECT_TRUE(f1.empty()) << f1.front();
 }
 
+TEST(CollectiveTest, TwoRanksAverageMeanAgreeAndBroadcast) {
+  OnTwoRanks([](Collective& c, int rank, const Check& check) {
+    // 40 + 3 + 1 floats in 64-byte buckets: the first tensor is a bucket of its own.
+    std::vector<torch::Tensor> t = {torch::full({40}, float(rank + 1)), torch::arange(3).to(torch::kFloat) * (rank + 1),
+                                    torch::full({1, 1}, rank == 0 ? -1.f : 3.f)};
+    check(c.Average(t).ok(), "Average");
+    check(torch::allclose(t[0], torch::full({40}, 1.5f)), "bucket 1 is the mean");
+    check(torch::allclose(t[1], torch::tensor({0.f, 1.5f, 3.f})), "bucket 2 is the mean");
+    check(t[2].item<float>() == 1.f && t[2].sizes() == torch::IntArrayRef({1, 1}), "shape and value kept");
+    check(*c.Mean(rank == 0 ? 2.0 : 5.0) == 3.5, "Mean");
+    check(*c.Any(rank == 1) && !*c.Any(false), "Any");
+    std::vector<torch::Tensor> b = {torch::full({5}, float(rank * 10 + 7)), torch::full({2, 2}, float(rank))};
+    check(!*c.Identical(b), "different tensors are not identical");
+    check(c.Broadcast(b).ok(), "Broadcast");
+    check(torch::equal(b[0], torch::full({5}, 7.f)) && torch::equal(b[1], torch::zeros({2, 2})), "rank 0's values");
+    check(*c.Identical(b), "broadcast tensors are identical");
+  });
+}
+
 // The overlapped averager gives AverageGradients()'s gradients to the bit: a small network
 // whose layers span several 64-byte buckets, one layer left out of the loss (no gradient:
 // its bucket is reduced by Finish()), each rank with its own input.
 TEST(CollectiveTest, OverlappedAveragingEqualsAveragingAfterBackward) {
-  const int port = testing::FreeLoopbackPort();
-  auto run = [&](int rank, std::vector<std::string>* failures) {
-    auto c = Collective::Connect(Rank(rank, port));
-    if (!c.ok()) return failures->push_back(c.status().ToString());
-    auto check = [&](bool ok, const std::string& what) {
-      if (!ok) failures->push_back("rank " + std::to_string(rank) + ": " + what);
-    };
+  OnTwoRanks([](Collective& c, int rank, const Check& check) {
     auto grads_of = [&](bool overlap) {
       torch::nn::Sequential net(torch::nn::Linear(6, 5), torch::nn::Tanh(), torch::nn::Linear(5, 4),
                                 torch::nn::Tanh(), torch::nn::Linear(4, 1));
@@ -93,13 +97,13 @@ TEST(CollectiveTest, OverlappedAveragingEqualsAveragingAfterBackward) {
       const auto input = (torch::arange(48).to(torch::kFloat) * 0.11 * (rank + 1)).cos().view({8, 6});
       const torch::Tensor loss = net->forward(input).pow(2).mean();
       if (overlap) {
-        GradientAverager averager(c->get(), params);
+        GradientAverager averager(&c, params);
         loss.backward();
         check(averager.Finish().ok(), "Finish");
         check(averager.Finish().code() == StatusCode::kFailedPrecondition, "Finish twice is refused");
       } else {
         loss.backward();
-        check((*c)->AverageGradients(params).ok(), "AverageGradients");
+        check(c.AverageGradients(params).ok(), "AverageGradients");
       }
       std::vector<torch::Tensor> grads;
       for (const auto& p : params) grads.push_back(p.grad().defined() ? p.grad().clone() : torch::Tensor());
@@ -114,13 +118,7 @@ TEST(CollectiveTest, OverlappedAveragingEqualsAveragingAfterBackward) {
     check(!during[6].defined() && !during[7].defined(), "the unused layer has no gradient");
     // The average is not one rank's own gradient: the ranks' batches differ.
     check(during[0].abs().sum().item<double>() > 0, "a gradient");
-  };
-  std::vector<std::string> f0, f1;
-  std::thread other(run, 1, &f1);
-  run(0, &f0);
-  other.join();
-  EXPECT_TRUE(f0.empty()) << f0.front();
-  EXPECT_TRUE(f1.empty()) << f1.front();
+  });
 }
 
 TEST(CollectiveTest, ARankWhosePeersNeverComeIsUnavailable) {
