@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "core/checkpoint/json_integer.h"
 #include "core/io/file.h"
 #include "core/util/shape_bytes.h"
 #include "core/util/sha256.h"
@@ -128,11 +129,20 @@ StatusOr<Checkpoint> DecodeCheckpoint(const std::string& bytes) {
     for (const json& e : header["tensors"]) {
       std::string name = e.at("name").get<std::string>();
       ASSIGN_OR_RETURN(torch::ScalarType dtype, ParseDtype(e.at("dtype").get<std::string>()));
-      std::vector<int64_t> shape = e.at("shape").get<std::vector<int64_t>>();
-      size_t offset = e.at("offset").get<size_t>(), nbytes = e.at("nbytes").get<size_t>();
-      for (int64_t d : shape) {
-        if (d < 0) return DataLossError("checkpoint: negative dimension in '" + name + "'");
+      const json& dims = e.at("shape");
+      if (!dims.is_array()) return DataLossError("checkpoint: the shape of '" + name + "' is not a list");
+      std::vector<int64_t> shape;
+      for (const json& d : dims) {
+        const std::optional<int64_t> n = JsonInteger(d, INT64_MIN, INT64_MAX);
+        if (!n) return DataLossError("checkpoint: a dimension of '" + name + "' is not an integer: " + d.dump());
+        if (*n < 0) return DataLossError("checkpoint: negative dimension in '" + name + "'");
+        shape.push_back(*n);
       }
+      const std::optional<int64_t> at = JsonInteger(e.at("offset"), 0, INT64_MAX);
+      const std::optional<int64_t> size = JsonInteger(e.at("nbytes"), 0, INT64_MAX);
+      if (!at || !size)
+        return DataLossError("checkpoint: offset and nbytes of '" + name + "' must be non-negative integers");
+      const size_t offset = static_cast<size_t>(*at), nbytes = static_cast<size_t>(*size);
       const auto shape_bytes = ShapeBytes(shape, torch::elementSize(dtype));
       if (!shape_bytes) return DataLossError("checkpoint: the shape of '" + name + "' overflows");
       if (*shape_bytes != nbytes) return DataLossError("checkpoint: size of '" + name + "' does not match its shape");

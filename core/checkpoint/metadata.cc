@@ -1,9 +1,11 @@
 #include "core/checkpoint/metadata.h"
 
 #include <climits>
+#include <ctime>
+#include <optional>
 #include <stdexcept>
 
-#include <ctime>
+#include "core/checkpoint/json_integer.h"
 
 namespace scat {
 
@@ -42,11 +44,9 @@ namespace {
 // 1.9e29 to int is undefined behaviour: found by the checkpoint fuzzer, fuzz/known/).
 int IntField(const json& object, const char* key) {
   const json& v = object.at(key);
-  const bool fits = (v.is_number_unsigned() && v.get<uint64_t>() <= static_cast<uint64_t>(INT_MAX)) ||
-                    (v.is_number_integer() && !v.is_number_unsigned() && v.get<int64_t>() >= INT_MIN &&
-                     v.get<int64_t>() <= INT_MAX);
-  if (!fits) throw std::range_error(std::string(key) + " must be an integer that fits 32 bits, got " + v.dump());
-  return static_cast<int>(v.get<int64_t>());
+  const std::optional<int64_t> i = JsonInteger(v, INT_MIN, INT_MAX);
+  if (!i) throw std::range_error(std::string(key) + " must be an integer that fits 32 bits, got " + v.dump());
+  return static_cast<int>(*i);
 }
 
 }  // namespace

@@ -148,13 +148,11 @@ TEST_F(CheckpointRejectionTest, TwentyTruncationsAndAHundredBitFlipsAreAllDataLo
   }
 }
 
-// A tensor whose shape's product overflows 64 bits (2^32 x 2^32 wraps to 0 = its nbytes) is
-// refused instead of reaching torch::empty (found by reading for the checkpoint fuzz target).
-TEST_F(CheckpointRejectionTest, ShapeProductOverflowIsDataLoss) {
-  const std::string header =
-      R"({"metadata":)" + SmallCheckpoint(false).metadata.ToJson().dump() +
-      R"(,"tensors":[{"name":"depth.x","dtype":"float32","shape":[4294967296,4294967296],"offset":0,"nbytes":0}]})";
-  auto meta = nlohmann::json::parse(header);
+// A container around SmallCheckpoint's metadata (no weights digest) and the given tensor
+// index, with an empty payload and a valid checksum: what reaches the index parser.
+std::string WithTensorIndex(const std::string& tensors) {
+  auto meta = nlohmann::json::parse(R"({"metadata":)" + SmallCheckpoint(false).metadata.ToJson().dump() +
+                                    R"(,"tensors":)" + tensors + "}");
   meta["metadata"]["weights_sha256"] = "";
   const std::string h = meta.dump();
   std::string b = "SCATCKPT";
@@ -167,10 +165,46 @@ TEST_F(CheckpointRejectionTest, ShapeProductOverflowIsDataLoss) {
   b += h;
   b.resize((b.size() + 63) / 64 * 64, '\0');
   b += "SCATSUM1" + Sha256Raw(b);
-  auto c = DecodeCheckpoint(b);
+  return b;
+}
+
+// A tensor whose shape's product overflows 64 bits (2^32 x 2^32 wraps to 0 = its nbytes) is
+// refused instead of reaching torch::empty (found by reading for the checkpoint fuzz target).
+TEST_F(CheckpointRejectionTest, ShapeProductOverflowIsDataLoss) {
+  auto c = DecodeCheckpoint(WithTensorIndex(
+      R"([{"name":"depth.x","dtype":"float32","shape":[4294967296,4294967296],"offset":0,"nbytes":0}])"));
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.status().code(), StatusCode::kDataLoss);
   EXPECT_EQ(c.status().message(), "checkpoint: the shape of 'depth.x' overflows");
+}
+
+// Found by the 10-minute checkpoint fuzzer (fuzz/known/checkpoint_shape_float_to_size.bin): an
+// index entry's nbytes of 8.44e117 reached get<size_t>(), an undefined float-to-integer
+// conversion. Shapes, offsets and sizes must be JSON integers.
+TEST_F(CheckpointRejectionTest, IndexNumbersThatAreNotIntegersAreDataLoss) {
+  const std::string entry = R"({"name":"depth.x","dtype":"float32",)";
+  const std::pair<std::string, std::string> cases[] = {
+      {R"("shape":[2],"offset":0,"nbytes":8.44444e117})", "checkpoint: offset and nbytes of 'depth.x' must be non-negative integers"},
+      {R"("shape":[2],"offset":1.5,"nbytes":8})", "checkpoint: offset and nbytes of 'depth.x' must be non-negative integers"},
+      {R"("shape":[2],"offset":-8,"nbytes":8})", "checkpoint: offset and nbytes of 'depth.x' must be non-negative integers"},
+      {R"("shape":[2.0],"offset":0,"nbytes":8})", "checkpoint: a dimension of 'depth.x' is not an integer: 2.0"},
+      {R"("shape":[1e300],"offset":0,"nbytes":8})", "checkpoint: a dimension of 'depth.x' is not an integer: 1e+300"},
+      {R"("shape":["2"],"offset":0,"nbytes":8})", "checkpoint: a dimension of 'depth.x' is not an integer: \"2\""},
+      {R"("shape":[-2],"offset":0,"nbytes":8})", "checkpoint: negative dimension in 'depth.x'"},
+      {R"("shape":2,"offset":0,"nbytes":8})", "checkpoint: the shape of 'depth.x' is not a list"},
+  };
+  for (const auto& [fields, message] : cases) {
+    auto c = DecodeCheckpoint(WithTensorIndex("[" + entry + fields + "]"));
+    ASSERT_FALSE(c.ok()) << fields;
+    EXPECT_EQ(c.status().code(), StatusCode::kDataLoss) << fields;
+    EXPECT_EQ(c.status().message(), message) << fields;
+  }
+  auto bytes = ReadFile("fuzz/known/checkpoint_shape_float_to_size.bin");
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  EXPECT_EQ(DecodeCheckpoint(*bytes).status().code(), StatusCode::kDataLoss);
+  // An index of integers still reads: 2 floats at offset 0 would lie outside the empty payload.
+  EXPECT_EQ(DecodeCheckpoint(WithTensorIndex("[" + entry + R"("shape":[0],"offset":0,"nbytes":0}])")).status().code(),
+            StatusCode::kOk);
 }
 
 TEST_F(CheckpointRejectionTest, CorruptedByteIsChecksumMismatch) {
