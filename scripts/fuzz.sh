@@ -25,7 +25,7 @@ sources() {
     image_decode) echo "core/io/image.cc core/util/status.cc core/io/file.cc core/io/env.cc" ;;
     train_config) echo "trainer/train/config.cc core/model/precision.cc core/util/option_table.cc trainer/adversarial/probe_noise.cc trainer/adversarial/perturbation.cc trainer/data/samples.cc core/util/status.cc core/util/utf8.cc core/io/file.cc core/io/env.cc core/io/image.cc core/metrics/depth_errors.cc core/kitti/calib.cc core/kitti/layout.cc core/kitti/poses.cc core/kitti/split.cc" ;;
     npy) echo "core/io/npy.cc core/util/status.cc core/io/file.cc core/io/env.cc" ;;
-    checkpoint) echo "core/checkpoint/checkpoint.cc core/checkpoint/json_integer.cc core/checkpoint/metadata.cc core/checkpoint/torch_save_reader.cc core/checkpoint/torch_save_writer.cc core/model/architecture.cc core/util/sha256.cc core/util/status.cc core/io/file.cc core/io/env.cc" ;;
+    checkpoint) echo "core/checkpoint/checkpoint.cc core/util/json_integer.cc core/checkpoint/metadata.cc core/checkpoint/torch_save_reader.cc core/checkpoint/torch_save_writer.cc core/model/architecture.cc core/util/sha256.cc core/util/status.cc core/io/file.cc core/io/env.cc" ;;
     # Instrumented: the option table and the server's options; the rest (the probe's and the
     # estimator's validation) comes uninstrumented from the CMake build's static libraries.
     server_config) echo "server/config/server_options.cc core/util/option_table.cc core/util/utf8.cc" ;;

@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "core/checkpoint/json_integer.h"
 #include "core/io/file.h"
+#include "core/util/json_integer.h"
 #include "core/util/shape_bytes.h"
 #include "core/util/sha256.h"
 

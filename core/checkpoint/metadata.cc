@@ -5,7 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "core/checkpoint/json_integer.h"
+#include "core/util/json_integer.h"
 
 namespace scat {
 

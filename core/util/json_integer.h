@@ -1,6 +1,7 @@
-// Integers read from an untrusted JSON document (a checkpoint's header). nlohmann's get<int>()
-// of a float is a C++ float-to-integer conversion, undefined behaviour when the value does not
-// fit (the checkpoint fuzzer found 1.87e29 and 8.44e117), so these take JSON integers only.
+// Integers read from an untrusted JSON document (a checkpoint's header, a user's file).
+// nlohmann's get<int>() of a float is a C++ float-to-integer conversion, undefined behaviour
+// when the value does not fit (the checkpoint fuzzer found 1.87e29 and 8.44e117), so these
+// take JSON integers only.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-#include "core/checkpoint/json_integer.h"
+#include "core/util/json_integer.h"
 
 namespace scat {
 
