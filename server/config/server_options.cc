@@ -34,7 +34,7 @@ std::vector<Table::Option> Options() {
          "Reported by `GetModelMetadata` (`precision`), `scat-client info` and the `precision` label of "
          "`scat_model_info`"),
       At("model.flip_average", [](O& o) -> OptionField { return &o.estimator.flip_average; }, "--flip-average",
-         "average each frame's disparity with its mirror image's (Monodepth2's post-processing: the default model's "
+         "average each frame's disparity with its mirror image's (Monodepth2's post-processing: the previous default's "
          "abs_rel on the real KITTI clip 0.268 → 0.264, δ<1.25 0.560 → 0.567); every forward does twice the work, "
          "so latency and capacity roughly double and halve"),
       F("model.warmup_runs", &O::warmup_runs, "--warmup-runs", "forward passes before ready (the first also validates)"),
