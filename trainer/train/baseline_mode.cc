@@ -43,8 +43,7 @@ class BaselineMode : public TrainingMode {
       if (!std::isfinite(stats.loss)) return FailedPreconditionError("the loss is not finite; step skipped");
       auto t1 = std::chrono::steady_clock::now();
       adam_.zero_grad();
-      // A frozen-depth step drops the depth gradients after backward(): averaged after it.
-      auto overlapped = depth_frozen ? nullptr : StartOverlappedAveraging(c_, params_);
+      auto overlapped = StartOverlappedAveraging(c_, params_, depth_frozen);
       out.loss.total.backward();
       stats.backward_s = SecondsSince(t1);
       auto t2 = std::chrono::steady_clock::now();

@@ -39,6 +39,23 @@ void Unpack(const torch::Tensor& packed, const std::vector<torch::Tensor>& tenso
   }
 }
 
+// Where each all-reduce bucket ends: consecutive tensors up to bucket_bytes as float32 (at
+// least one per bucket); bucket b is [b == 0 ? 0 : ends[b - 1], ends[b]).
+std::vector<size_t> BucketEnds(const std::vector<torch::Tensor>& tensors, int64_t bucket_bytes) {
+  std::vector<size_t> ends;
+  int64_t bytes = 0;
+  for (size_t k = 0; k < tensors.size(); ++k) {
+    const int64_t b = tensors[k].numel() * 4;
+    if (k > 0 && bytes + b > bucket_bytes) {
+      ends.push_back(k);
+      bytes = 0;
+    }
+    bytes += b;
+  }
+  if (!tensors.empty()) ends.push_back(tensors.size());
+  return ends;
+}
+
 }  // namespace
 
 StatusOr<DistributedOptions> DistributedOptionsFromEnv() {
@@ -84,47 +101,40 @@ StatusOr<std::unique_ptr<Collective>> Collective::Connect(const DistributedOptio
   }
 }
 
+c10::intrusive_ptr<c10d::Work> Collective::StartAllReduce(std::vector<at::Tensor>& tensors, int op) {
+  c10d::AllreduceOptions ao;
+  ao.reduceOp = c10d::ReduceOp(static_cast<c10d::ReduceOp::RedOpType>(op));
+  ao.timeout = options_.timeout;
+  return group_->allreduce(tensors, ao);
+}
+
+Status Collective::Failure(const char* what, const std::exception& e) const {
+  return UnavailableError(std::string(what) + " across " + std::to_string(options_.world_size) +
+                          " ranks failed on rank " + std::to_string(options_.rank) +
+                          " (a peer stopped or timed out): " + e.what());
+}
+
 Status Collective::AllReduce(std::vector<at::Tensor>& tensors, int op, const char* what) {
   try {
-    c10d::AllreduceOptions ao;
-    ao.reduceOp = c10d::ReduceOp(static_cast<c10d::ReduceOp::RedOpType>(op));
-    ao.timeout = options_.timeout;
-    group_->allreduce(tensors, ao)->wait();
+    StartAllReduce(tensors, op)->wait();
     return Status::Ok();
   } catch (const std::exception& e) {
-    return UnavailableError(std::string(what) + " across " + std::to_string(options_.world_size) +
-                            " ranks failed on rank " + std::to_string(options_.rank) +
-                            " (a peer stopped or timed out): " + e.what());
+    return Failure(what, e);
   }
 }
 
 Status Collective::Average(const std::vector<torch::Tensor>& tensors) {
   torch::NoGradGuard no_grad;
-  size_t i = 0;
-  while (i < tensors.size()) {
-    // One bucket: consecutive tensors up to bucket_bytes (at least one).
-    size_t j = i;
-    int64_t bytes = 0;
-    while (j < tensors.size() && (j == i || bytes + tensors[j].numel() * 4 <= options_.bucket_bytes)) {
-      bytes += tensors[j].numel() * 4;
-      ++j;
-    }
-    std::vector<at::Tensor> bucket = {Pack(tensors, i, j, torch::kFloat)};
+  size_t begin = 0;
+  for (const size_t end : BucketEnds(tensors, options_.bucket_bytes)) {
+    std::vector<at::Tensor> bucket = {Pack(tensors, begin, end, torch::kFloat)};
     RETURN_IF_ERROR(AllReduce(bucket, c10d::ReduceOp::SUM, "gradient all-reduce"));
     bucket[0].div_(static_cast<double>(options_.world_size));
-    Unpack(bucket[0], tensors, i, j);
-    i = j;
+    Unpack(bucket[0], tensors, begin, end);
+    begin = end;
   }
   return Status::Ok();
 }
-
-namespace {
-// The message of Collective::AllReduce for the gradients, for the all-reduces GradientAverager starts.
-std::string GradientAllReduceFailure(const DistributedOptions& o, const std::exception& e) {
-  return "gradient all-reduce across " + std::to_string(o.world_size) + " ranks failed on rank " +
-         std::to_string(o.rank) + " (a peer stopped or timed out): " + e.what();
-}
-}  // namespace
 
 Status Collective::AverageGradients(const std::vector<torch::Tensor>& params) {
   std::vector<torch::Tensor> grads;
@@ -210,12 +220,9 @@ struct GradientAverager::State {
         torch::NoGradGuard no_grad;
         l.flat = Pack(have, 0, have.size(), torch::kFloat);
         std::vector<at::Tensor> one = {l.flat};
-        c10d::AllreduceOptions ao;
-        ao.reduceOp = c10d::ReduceOp::SUM;
-        ao.timeout = collective->options_.timeout;
-        l.work = collective->group_->allreduce(one, ao);
+        l.work = collective->StartAllReduce(one, c10d::ReduceOp::SUM);
       } catch (const std::exception& e) {
-        status = UnavailableError(GradientAllReduceFailure(collective->options_, e));
+        status = collective->Failure("gradient all-reduce", e);
       }
     }
     launched[b] = std::move(l);
@@ -242,20 +249,11 @@ GradientAverager::GradientAverager(Collective* collective, const std::vector<tor
     if (it->requires_grad()) st.params.push_back(*it);
   const size_t n = st.params.size();
   st.grads.resize(n);
-  st.bucket_of.resize(n);
-  int64_t bytes = 0;
-  for (size_t k = 0; k < n; ++k) {
-    const int64_t b = st.params[k].numel() * 4;
-    if (k > 0 && bytes + b > collective->options_.bucket_bytes) {
-      st.bucket_end.push_back(k);
-      bytes = 0;
-    }
-    bytes += b;
-    st.bucket_of[k] = st.bucket_end.size();
+  st.bucket_end = BucketEnds(st.params, collective->options_.bucket_bytes);
+  for (size_t b = 0, begin = 0; b < st.bucket_end.size(); begin = st.bucket_end[b++]) {
+    st.waiting.push_back(st.bucket_end[b] - begin);
+    for (size_t k = begin; k < st.bucket_end[b]; ++k) st.bucket_of.push_back(b);
   }
-  if (n > 0) st.bucket_end.push_back(n);
-  for (size_t b = 0; b < st.bucket_end.size(); ++b)
-    st.waiting.push_back(st.bucket_end[b] - (b == 0 ? 0 : st.bucket_end[b - 1]));
   st.launched.resize(st.bucket_end.size());
   State* s = state_.get();
   for (size_t k = 0; k < n; ++k) {
@@ -289,7 +287,7 @@ Status GradientAverager::Finish() {
     try {
       l->work->wait();
     } catch (const std::exception& e) {
-      if (st.status.ok()) st.status = UnavailableError(GradientAllReduceFailure(st.collective->options_, e));
+      if (st.status.ok()) st.status = st.collective->Failure("gradient all-reduce", e);
       continue;
     }
     if (!st.status.ok()) continue;

@@ -19,6 +19,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@
 namespace c10d {
 class ProcessGroup;
 class Store;
+class Work;
 }  // namespace c10d
 
 namespace scat::train {
@@ -87,6 +89,10 @@ class Collective {
   friend class GradientAverager;
   Collective(DistributedOptions options, c10::intrusive_ptr<c10d::Store> store,
              c10::intrusive_ptr<c10d::ProcessGroup> group);
+  // Starts an all-reduce of `tensors` in place (throws what c10d throws); AllReduce waits for it.
+  c10::intrusive_ptr<c10d::Work> StartAllReduce(std::vector<at::Tensor>& tensors, int op);
+  // UNAVAILABLE naming the collective, the ranks and c10d's message.
+  Status Failure(const char* what, const std::exception& e) const;
   Status AllReduce(std::vector<at::Tensor>& tensors, int op, const char* what);
 
   DistributedOptions options_;

@@ -94,12 +94,14 @@ inline Status AverageGradientsOverRanks(const ModeContext& c, const std::vector<
   return c.collective ? c.collective->AverageGradients(params) : Status::Ok();
 }
 
-// For a step whose backward() produces every gradient the step keeps: in a distributed run
-// with dist.overlap on, a GradientAverager that averages them while backward() runs (call
-// FinishAveraging after it); nullptr otherwise, and FinishAveraging averages after backward().
+// In a distributed run with dist.overlap on, a GradientAverager that averages the gradients
+// while backward() runs (call FinishAveraging after it); nullptr otherwise, and
+// FinishAveraging averages after backward(). A step that freezes the depth network drops its
+// gradients after backward(), so it is always averaged after.
 inline std::unique_ptr<GradientAverager> StartOverlappedAveraging(const ModeContext& c,
-                                                                  const std::vector<torch::Tensor>& params) {
-  if (!c.collective || !c.config.dist_overlap) return nullptr;
+                                                                  const std::vector<torch::Tensor>& params,
+                                                                  bool depth_frozen) {
+  if (!c.collective || !c.config.dist_overlap || depth_frozen) return nullptr;
   return std::make_unique<GradientAverager>(c.collective.get(), params);
 }
 inline Status FinishAveraging(const ModeContext& c, const std::vector<torch::Tensor>& params,

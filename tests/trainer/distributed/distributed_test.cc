@@ -91,8 +91,10 @@ TEST(CollectiveTest, OverlappedAveragingEqualsAveragingAfterBackward) {
       {  // the same weights on both ranks and in both passes (the ranks are threads here:
          // no global random generator), and each rank's own batch
         torch::NoGradGuard no_grad;
-        for (size_t k = 0; k < params.size(); ++k)
-          params[k].copy_((torch::arange(params[k].numel()).to(torch::kFloat) * 0.37 + static_cast<double>(k)).sin().view_as(params[k]));
+        for (size_t k = 0; k < params.size(); ++k) {
+          const auto ramp = torch::arange(params[k].numel()).to(torch::kFloat) * 0.37 + static_cast<double>(k);
+          params[k].copy_(ramp.sin().view_as(params[k]));
+        }
       }
       const auto input = (torch::arange(48).to(torch::kFloat) * 0.11 * (rank + 1)).cos().view({8, 6});
       const torch::Tensor loss = net->forward(input).pow(2).mean();
