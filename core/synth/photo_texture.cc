@@ -1,7 +1,6 @@
 #include "core/synth/photo_texture.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -20,10 +19,7 @@ StatusOr<std::vector<std::string>> ListPhotos(const std::string& dir) {
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
     if (!it->is_regular_file(ec)) continue;
-    // PNG and JPEG only: the formats ReadImage decodes (core/io/image.h).
-    std::string ext = it->path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") out.push_back(it->path().string());
+    if (HasImageExtension(it->path().string())) out.push_back(it->path().string());  // what ReadImage decodes
   }
   if (ec) return InternalError("cannot list " + dir + ": " + ec.message());
   if (out.empty()) return NotFoundError("no .png or .jpg photographs under " + dir);
