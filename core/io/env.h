@@ -1,14 +1,16 @@
 // Env: the operating-system calls that file writing, file watching and waiting on time go
 // through (LevelDB's idea), so that a test can make them fail or move the clock.
-// Env::Default() is the real file system and steady clock; tests wrap it (tests/core/io/fault_env.h) to fail the Nth write, write short, fail fsync, fill
-// the disk or fail the rename, and check that nothing already written is damaged.
+// Env::Default() is the real file system and steady clock; tests wrap it
+// (tests/core/io/fault_env.h) to fail the Nth write, write short, fail fsync, fill the disk
+// or fail the rename, and check that nothing already written is damaged.
 //
 // Who uses it: WriteFileAtomic (core/io/file.h) and through it every checkpoint, config and
 // result the project writes; ReadFile, and through it ReadCheckpoint, LoadModel and
 // DepthEstimator::Create (DepthEstimatorOptions.env: the server's model loads); the server's
-// model watcher (Stat, and its polling interval through WaitUntil); the batcher (server/engine/batcher.h): frame deadlines, the
-// batching delay and the probe's quiet time read Now() and wait with WaitUntil, so a test
-// clock (tests/core/io/manual_clock_env.h) decides them without sleeping.
+// model watcher (Stat, and its polling interval through WaitUntil); the batcher
+// (server/engine/batcher.h): frame deadlines, the batching delay and the probe's quiet time
+// read Now() and wait with WaitUntil, so a test clock (tests/core/io/manual_clock_env.h)
+// decides them without sleeping.
 //
 // Thread-safety: Env::Default() is safe from any thread; a WritableFile belongs to one.
 #pragma once

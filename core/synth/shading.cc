@@ -147,10 +147,10 @@ Vec3 VehiclePhoto(const Scene& s, const Object& ob, Vec3 p, float fp) {
 
 Mat Car(const Scene& s, const Object& ob, const Hit& h, Vec3 p, Vec3 dn, float fp) {
   Mat m;
-  const Vec3 paint =
-      s.vehicle_photo
-          ? VehiclePhoto(s, ob, p, fp)
-          : ob.color * (0.92f + 0.16f * Rand2(static_cast<int>(p.x * 300 + p.y * 170), static_cast<int>(p.z * 300), ob.seed));
+  // Photo paint, or the body colour with metallic flakes (drawn only when they are painted).
+  const Vec3 paint = s.vehicle_photo ? VehiclePhoto(s, ob, p, fp)
+                                     : ob.color * (0.92f + 0.16f * Rand2(static_cast<int>(p.x * 300 + p.y * 170),
+                                                                          static_cast<int>(p.z * 300), ob.seed));
   if (h.surface == Surface::kWheel) {
     const float wz = ob.center.z + (p.z < ob.center.z ? -0.34f : 0.34f) * ob.length;
     const float r = std::hypot(p.y - 0.32f, p.z - wz);
