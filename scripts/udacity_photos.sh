@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
 # Photographs for TinyCity's photo materials (scat-synth --photo-textures): every 8th frame
-# (EVERY=N for every Nth)
-# of the four Udacity dashcam clips in ../shared/data/udacity_dashcam (another camera, another
-# country: never the KITTI frames the default model is evaluated on), hood cut off, not
-# undistorted (only their textures are used). About 40 frames of 1280x662; up to date runs
+# (EVERY=N: every Nth) of the four Udacity dashcam clips in ../shared/data/udacity_dashcam
+# (another camera, another country: never the KITTI frames the default model is evaluated
+# on), hood cut off, not undistorted (only their textures are used). About 40 frames of 1280x662; up to date runs
 # return at once.
 #
 #   scripts/udacity_photos.sh BIN_DIR OUTPUT_DIR
